@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.18)
+project(drillstring VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(DEFINED SKBUILD)
+  set(_ds_python_default ON)
+else()
+  set(_ds_python_default OFF)
+endif()
+option(DRILLSTRING_BUILD_PYTHON "Build the pybind11 extension" ${_ds_python_default})
+option(DRILLSTRING_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
+option(DRILLSTRING_BUILD_BENCHMARKS "Build the C++ benchmark driver" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(FindEigenHeaders)
+
+add_subdirectory(cpp)
+if(DRILLSTRING_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

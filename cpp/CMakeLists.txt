@@ -1,0 +1,24 @@
+# The physics core: no Python, no FMI.
+add_library(drillstring_core STATIC
+  src/grid.cpp
+  src/parameters.cpp
+  src/variables.cpp
+  src/wave.cpp
+  src/boundary.cpp
+  src/simulator.cpp
+  src/state.cpp
+  src/run.cpp
+  src/modes.cpp)
+target_include_directories(drillstring_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(drillstring_core PUBLIC Eigen3::Eigen)
+set_target_properties(drillstring_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(drillstring_core PRIVATE -Wall -Wextra -Wpedantic)
+  # -O3 for the vectorised interior loop; no -march: the default build runs on any x86-64.
+  target_compile_options(drillstring_core PRIVATE $<$<CONFIG:Release>:-O3>)
+endif()
+
+if(DRILLSTRING_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

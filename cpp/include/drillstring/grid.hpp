@@ -1,0 +1,42 @@
+// The characteristic grid: Courant number 1 in every section, so Δx_i = c_i·dt and the wave update is
+// an exact shift along the characteristics. Built once from the parameters; constant afterwards.
+// See docs/numerics.md ("Grid") for the construction.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "parameters.hpp"
+
+namespace drillstring {
+
+// Upper bound on nodes, so a tiny solver.cell_length gives an error, not an exhausted machine.
+inline constexpr std::size_t kMaxNodes = 20'000'000;
+
+struct SectionSpan {
+    std::size_t first_segment;  // segments [first, first + cells)
+    std::size_t cells;
+    double impedance;           // ζ, N·m·s/rad (exact)
+    double cell_length;         // m
+    double grid_travel_time;    // cells·dt, s
+    double exact_travel_time;   // L/c, s
+};
+
+struct Grid {
+    double dt = 0.0;             // s
+    std::size_t segments = 0;    // N; nodes are 0..N
+    std::vector<SectionSpan> sections;
+    // Per segment j (0..N-1): impedance and length.
+    std::vector<double> seg_impedance, seg_length;
+    // Per node j (0..N): depth, static capacity C_s, sliding torque C_d, viscous coefficient d.
+    std::vector<double> node_depth, node_static, node_dynamic, node_viscous;
+
+    std::size_t nodes() const { return segments + 1; }
+    double length() const { return node_depth.back(); }
+    double total_static_capacity() const;  // Σ C_s: break-away torque of the whole string's side friction
+};
+
+// Throws ParameterError if the parameters are invalid or the grid would be too large.
+Grid build_grid(const Parameters& p);
+
+}  // namespace drillstring

@@ -1,0 +1,65 @@
+// The simulator facade: the one interface every adapter (Python bindings, FMI glue, benchmarks) uses.
+//   configure (Parameters) → construct (validates, builds the grid, initial state)
+//   → set_inputs / step / advance_to → outputs; state copy, serialise and restore at any time.
+// Deterministic: the same parameters, inputs and steps give bit-identical results.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "bit_law.hpp"
+#include "grid.hpp"
+#include "io_types.hpp"
+#include "parameters.hpp"
+#include "state.hpp"
+
+namespace drillstring {
+
+struct Profile {
+    std::vector<double> depth;   // m, per node
+    std::vector<double> speed;   // rad/s
+    std::vector<double> torque;  // N·m, torque just below each node (just above at the bit)
+};
+
+class Simulator {
+public:
+    explicit Simulator(Parameters p, double start_time = 0.0);
+    Simulator(const Simulator& o);
+    Simulator& operator=(const Simulator& o);
+    Simulator(Simulator&&) noexcept = default;
+    Simulator& operator=(Simulator&&) noexcept = default;
+
+    const Parameters& parameters() const { return params_; }
+    const Grid& grid() const { return grid_; }
+    double dt() const { return grid_.dt; }
+
+    void reset(double start_time);  // the initial state of initial.speed, inputs kept
+    void set_inputs(const Inputs& in);  // validates (throws ParameterError)
+    const Inputs& inputs() const { return state_.inputs; }
+
+    void step();
+    void step(std::int64_t n);
+    // Steps while the next step ends at or before t (to a tolerance of 1e-9·dt): the state time is the
+    // largest t0 + n·dt ≤ t. Returns the number of steps taken.
+    std::int64_t advance_to(double t);
+    double time() const { return state_.start_time + static_cast<double>(state_.step) * grid_.dt; }
+    std::int64_t step_count() const { return state_.step; }
+
+    Outputs outputs() const;
+    Profile profile() const;
+
+    const State& state() const { return state_; }
+    void set_state(const State& s);  // throws StateError if s belongs to another grid
+    std::vector<std::uint8_t> serialize_state() const;
+    void deserialize_state(const std::uint8_t* data, std::size_t size);
+    std::uint64_t grid_key() const;
+
+private:
+    Parameters params_;
+    Grid grid_;
+    std::unique_ptr<BitLaw> bit_law_;
+    State state_;
+    std::vector<double> next_down_, next_up_;  // scratch for the double-buffered wave update
+};
+
+}  // namespace drillstring

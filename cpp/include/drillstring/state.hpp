@@ -1,0 +1,34 @@
+// The full dynamic state of a simulation: a copyable value type. Getting/setting an FMU state is a copy
+// of it; serialising writes versioned little-endian bytes that restore the same state bit for bit.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "io_types.hpp"
+
+namespace drillstring {
+
+struct State {
+    std::int64_t step = 0;     // time = start_time + step·dt, never an accumulated sum
+    double start_time = 0.0;   // s
+    std::vector<double> down;  // α in each segment (N), travelling towards the bit
+    std::vector<double> up;    // β in each segment (N), travelling towards the top
+    std::vector<double> speed;  // ω at each node (N + 1)
+    double top_wave_torque = 0.0;  // wave torque at the top node after the last step
+    double bit_wave_torque = 0.0;  // wave torque at the bit node after the last step
+    double top_torque = 0.0;       // reported topdrive.torque
+    double bit_torque = 0.0;       // reported bit.torque
+    double top_angle = 0.0, bit_angle = 0.0;  // rad
+    Inputs inputs;                 // held inputs
+
+    bool operator==(const State& o) const;
+};
+
+inline constexpr std::uint32_t kStateFormatVersion = 1;
+
+// `grid_key` identifies the grid the state belongs to (node count and time step); restoring into a
+// simulator with another grid is refused with StateError.
+std::vector<std::uint8_t> serialize(const State& s, std::uint64_t grid_key);
+State deserialize(const std::uint8_t* data, std::size_t size, std::uint64_t grid_key);
+
+}  // namespace drillstring

@@ -1,0 +1,99 @@
+#include "drillstring/boundary.hpp"
+
+#include "drillstring/friction.hpp"
+
+namespace drillstring {
+namespace {
+
+// Side friction only, constant sliding torque c_d.
+NodeSolution side_friction_node(double M, double R, double c_s, double c_d, double omega_prev, double omega_c) {
+    auto f = [c_d](double, double& slope) {
+        slope = 0.0;
+        return c_d;
+    };
+    return solve_node(M, R, c_s, c_d, c_d, f, omega_prev, omega_c);
+}
+
+}  // namespace
+
+EndNodeResult solve_top(const Parameters& p, const Grid& g, const Inputs& in, double beta_in, double omega_prev,
+                        double wave_torque_prev) {
+    const double z = g.seg_impedance.front();
+    const double d = g.node_viscous.front(), c_s = g.node_static.front(), c_d = g.node_dynamic.front();
+    const double omega_c = p.side_friction_transition_speed;
+    EndNodeResult r{};
+    switch (static_cast<TopDriveMode>(p.topdrive_mode)) {
+        case TopDriveMode::MotorTorque: {
+            const double I = p.topdrive_inertia;
+            const double M = I > 0.0 ? I / g.dt + 0.5 * z + d : z + d;
+            const double R = I > 0.0 ? I * omega_prev / g.dt + in.motor_torque - 0.5 * (beta_in + wave_torque_prev)
+                                     : in.motor_torque - beta_in;
+            const NodeSolution s = side_friction_node(M, R, c_s, c_d, omega_prev, omega_c);
+            r.omega = s.omega;
+            r.wave_torque = beta_in + z * s.omega;
+            r.torque = r.wave_torque + s.reaction + d * s.omega;
+            break;
+        }
+        case TopDriveMode::PrescribedSpeed: {
+            r.omega = in.speed_command;
+            const double q = in.speed_command == 0.0 ? 0.0 : sign_of(in.speed_command) * c_d;
+            r.wave_torque = beta_in + z * r.omega;
+            r.torque = r.wave_torque + q + d * r.omega;
+            break;
+        }
+        case TopDriveMode::ViscousCoupling: {
+            const double ca = p.topdrive_coupling_damping;
+            const double M = z + d + ca;
+            const double R = ca * in.speed_command - beta_in;
+            const NodeSolution s = side_friction_node(M, R, c_s, c_d, omega_prev, omega_c);
+            r.omega = s.omega;
+            r.wave_torque = beta_in + z * s.omega;
+            r.torque = ca * (in.speed_command - s.omega);
+            break;
+        }
+    }
+    r.outgoing = beta_in + 2.0 * z * r.omega;
+    return r;
+}
+
+EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, const Inputs& in, double alpha_in,
+                        double omega_prev, double wave_torque_prev) {
+    const double z = g.seg_impedance.back();
+    const std::size_t n = g.segments;
+    const double d = g.node_viscous[n], c_s_side = g.node_static[n], c_d_side = g.node_dynamic[n];
+    const double I = p.bit_inertia, c_b = law.viscous();
+    const double M = I > 0.0 ? I / g.dt + 0.5 * z + d + c_b : z + d + c_b;
+    const double R = I > 0.0 ? I * omega_prev / g.dt + 0.5 * (alpha_in + wave_torque_prev) : alpha_in;
+    const double c_s_bit = law.static_capacity(in);
+    auto f = [&](double u, double& slope) { return c_d_side + law.sliding_torque(u, in, slope); };
+    const NodeSolution s = solve_node(M, R, c_s_side + c_s_bit, c_d_side + law.sliding_at_zero(in),
+                                      c_d_side + law.sliding_floor(in), f, omega_prev,
+                                      p.side_friction_transition_speed);
+    double q_bit;
+    if (s.omega == 0.0) {
+        const double cap = c_s_side + c_s_bit;  // share the reaction by static capacity
+        q_bit = cap > 0.0 ? s.reaction * c_s_bit / cap : 0.0;
+    } else {
+        double slope = 0.0;
+        q_bit = sign_of(s.omega) * law.sliding_torque(std::abs(s.omega), in, slope);
+    }
+    EndNodeResult r{};
+    r.omega = s.omega;
+    r.wave_torque = alpha_in - z * s.omega;
+    r.torque = c_b * s.omega + q_bit;
+    r.outgoing = alpha_in - 2.0 * z * s.omega;
+    return r;
+}
+
+std::unique_ptr<BitLaw> make_bit_law(const Parameters& p) {
+    switch (static_cast<BitModel>(p.bit_model)) {
+        case BitModel::VelocityWeakening:
+            return std::make_unique<VelocityWeakeningBit>(p.bit_radius, p.bit_static_friction_coefficient,
+                                                          p.bit_coulomb_friction_coefficient, p.bit_friction_decay,
+                                                          p.bit_viscous_damping);
+        case BitModel::None: break;
+    }
+    return std::make_unique<NoBit>();
+}
+
+}  // namespace drillstring

@@ -1,0 +1,112 @@
+#include "drillstring/grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "drillstring/errors.hpp"
+
+namespace drillstring {
+namespace {
+
+// Static/dynamic side-friction torque per metre at depth x in section s.
+struct FrictionLaw {
+    const Parameters& p;
+    double static_at(double x, const Section& s) const { return value(x, s, true); }
+    double dynamic_at(double x, const Section& s) const { return value(x, s, false); }
+
+private:
+    double value(double x, const Section& s, bool is_static) const {
+        const FrictionProfile& fp = p.side_friction_profile;
+        if (!fp.empty()) return interpolate(fp.depth, is_static ? fp.static_torque : fp.dynamic_torque, x);
+        const double mu = is_static ? p.side_friction_static_coefficient : p.side_friction_dynamic_coefficient;
+        const double normal = s.buoyed_weight_per_length(p.mud_density) * std::sin(p.well_inclination);
+        return mu * std::abs(normal) * 0.5 * s.outer_diameter;
+    }
+    static double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+        if (x <= xs.front()) return ys.front();
+        if (x >= xs.back()) return ys.back();
+        const auto it = std::upper_bound(xs.begin(), xs.end(), x);
+        const std::size_t i = static_cast<std::size_t>(it - xs.begin());
+        const double w = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+        return ys[i - 1] + w * (ys[i] - ys[i - 1]);
+    }
+};
+
+}  // namespace
+
+double Grid::total_static_capacity() const {
+    return std::accumulate(node_static.begin(), node_static.end(), 0.0);
+}
+
+Grid build_grid(const Parameters& p) {
+    validate(p);
+    std::vector<Section> secs;
+    for (const Section& s : p.effective_sections())
+        if (s.length > 0.0) secs.push_back(s);
+
+    double c_max = 0.0, total_time = 0.0;
+    for (const Section& s : secs) {
+        c_max = std::max(c_max, s.wave_speed());
+        total_time += s.travel_time();
+    }
+    const double dt_target = p.solver_cell_length / c_max;
+    std::vector<std::size_t> cells;
+    double total_cells = 0.0;
+    for (const Section& s : secs) {
+        const double n = std::max(1.0, std::round(s.travel_time() / dt_target));
+        total_cells += n;
+        if (total_cells > static_cast<double>(kMaxNodes)) {
+            std::ostringstream os;
+            os << "gives more than " << kMaxNodes << " cells; must be at least about "
+               << p.solver_cell_length * total_cells / static_cast<double>(kMaxNodes) << " m for this string";
+            throw ParameterError("solver.cell_length", os.str());
+        }
+        cells.push_back(static_cast<std::size_t>(n));
+    }
+
+    Grid g;
+    g.segments = static_cast<std::size_t>(total_cells);
+    g.dt = total_time / total_cells;
+    g.seg_impedance.resize(g.segments);
+    g.seg_length.resize(g.segments);
+    std::vector<double> seg_fs(g.segments), seg_fd(g.segments);
+    const FrictionLaw law{p};
+    std::size_t j = 0;
+    double depth = 0.0;
+    g.node_depth.assign(1, 0.0);
+    for (std::size_t k = 0; k < secs.size(); ++k) {
+        const Section& s = secs[k];
+        const double dx = s.length / static_cast<double>(cells[k]);
+        g.sections.push_back({j, cells[k], s.impedance(), dx, static_cast<double>(cells[k]) * g.dt,
+                              s.travel_time()});
+        for (std::size_t c = 0; c < cells[k]; ++c, ++j) {
+            const double mid = depth + (static_cast<double>(c) + 0.5) * dx;
+            g.seg_impedance[j] = s.impedance();
+            g.seg_length[j] = dx;
+            seg_fs[j] = law.static_at(mid, s);
+            seg_fd[j] = law.dynamic_at(mid, s);
+            g.node_depth.push_back(depth + static_cast<double>(c + 1) * dx);
+        }
+        depth += s.length;
+        g.node_depth.back() = depth;  // no round-off drift at section ends
+    }
+
+    const std::size_t n_nodes = g.nodes();
+    g.node_static.assign(n_nodes, 0.0);
+    g.node_dynamic.assign(n_nodes, 0.0);
+    g.node_viscous.assign(n_nodes, 0.0);
+    for (std::size_t s = 0; s < g.segments; ++s) {
+        const double half = 0.5 * g.seg_length[s];
+        const double visc = 0.5 * p.damping_viscous * g.dt * g.seg_impedance[s];  // k_t·(ρJΔx)/2, ρJΔx = ζ·dt
+        for (std::size_t node : {s, s + 1}) {
+            g.node_static[node] += half * seg_fs[s];
+            g.node_dynamic[node] += half * seg_fd[s];
+            g.node_viscous[node] += visc;
+        }
+    }
+    return g;
+}
+
+}  // namespace drillstring

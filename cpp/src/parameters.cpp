@@ -1,0 +1,107 @@
+#include "drillstring/parameters.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "drillstring/errors.hpp"
+#include "drillstring/io_types.hpp"
+#include "drillstring/variables.hpp"
+
+namespace drillstring {
+namespace {
+
+std::string num(double x) {
+    std::ostringstream os;
+    os.precision(10);
+    os << x;
+    return os.str();
+}
+
+void require_finite_positive(double x, const std::string& name, bool allow_zero) {
+    if (!std::isfinite(x) || (allow_zero ? x < 0.0 : x <= 0.0))
+        throw ParameterError(name, std::string("must be finite and ") + (allow_zero ? ">= 0" : "> 0") +
+                                       ", got " + num(x));
+}
+
+}  // namespace
+
+void validate_section(const Section& s, const std::string& prefix, bool allow_zero_length) {
+    require_finite_positive(s.length, prefix + ".length", allow_zero_length);
+    if (s.length > 1e5) throw ParameterError(prefix + ".length", "must be <= 100000 m, got " + num(s.length));
+    require_finite_positive(s.outer_diameter, prefix + ".outer_diameter", false);
+    if (s.outer_diameter > 2.0)
+        throw ParameterError(prefix + ".outer_diameter", "must be in (0, 2] m, got " + num(s.outer_diameter));
+    require_finite_positive(s.inner_diameter, prefix + ".inner_diameter", true);
+    if (!(s.inner_diameter < s.outer_diameter))
+        throw ParameterError(prefix + ".inner_diameter", "must be in [0, outer_diameter = " +
+                                                             num(s.outer_diameter) + "), got " + num(s.inner_diameter));
+    require_finite_positive(s.density, prefix + ".density", false);
+    require_finite_positive(s.shear_modulus, prefix + ".shear_modulus", false);
+}
+
+std::vector<Section> Parameters::effective_sections() const {
+    if (!sections.empty()) return sections;
+    std::vector<Section> out;
+    out.push_back({"pipe", pipe_length, pipe_outer_diameter, pipe_inner_diameter, material_density,
+                   material_shear_modulus});
+    if (bha_length > 0.0)
+        out.push_back({"bha", bha_length, bha_outer_diameter, bha_inner_diameter, material_density,
+                       material_shear_modulus});
+    return out;
+}
+
+void validate(const Parameters& p) {
+    // Ranges of every scalar parameter, from the one table.
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Parameter) check_range(v, get_parameter(p, v));
+    }
+    // Relations between parameters.
+    if (!(p.pipe_inner_diameter < p.pipe_outer_diameter))
+        throw ParameterError("pipe.inner_diameter", "must be in [0, pipe.outer_diameter = " +
+                                                        num(p.pipe_outer_diameter) + "), got " +
+                                                        num(p.pipe_inner_diameter));
+    if (p.bha_length > 0.0 && !(p.bha_inner_diameter < p.bha_outer_diameter))
+        throw ParameterError("bha.inner_diameter", "must be in [0, bha.outer_diameter = " +
+                                                       num(p.bha_outer_diameter) + "), got " +
+                                                       num(p.bha_inner_diameter));
+    if (p.side_friction_dynamic_coefficient > p.side_friction_static_coefficient)
+        throw ParameterError("side_friction.dynamic_coefficient",
+                             "must be in [0, side_friction.static_coefficient = " +
+                                 num(p.side_friction_static_coefficient) + "], got " +
+                                 num(p.side_friction_dynamic_coefficient));
+    if (p.sections.empty() && p.mud_density >= p.material_density)
+        throw ParameterError("mud.density", "must be in [0, material.density = " + num(p.material_density) +
+                                                "), got " + num(p.mud_density));
+    for (std::size_t i = 0; i < p.sections.size(); ++i) {
+        const std::string prefix = "sections[" + std::to_string(i) + "]";
+        validate_section(p.sections[i], prefix, false);
+        if (p.mud_density >= p.sections[i].density)
+            throw ParameterError("mud.density", "must be below the density of " + prefix + " (" +
+                                                    num(p.sections[i].density) + "), got " + num(p.mud_density));
+    }
+    const auto& fp = p.side_friction_profile;
+    if (!fp.empty()) {
+        if (fp.static_torque.size() != fp.depth.size() || fp.dynamic_torque.size() != fp.depth.size())
+            throw ParameterError("side_friction.profile", "depth, static and dynamic must have the same length");
+        for (std::size_t i = 0; i < fp.depth.size(); ++i) {
+            const std::string at = "side_friction.profile[" + std::to_string(i) + "]";
+            if (!std::isfinite(fp.depth[i]) || (i > 0 && !(fp.depth[i] > fp.depth[i - 1])))
+                throw ParameterError(at + ".depth", "must be finite and strictly increasing, got " + num(fp.depth[i]));
+            require_finite_positive(fp.static_torque[i], at + ".static", true);
+            require_finite_positive(fp.dynamic_torque[i], at + ".dynamic", true);
+            if (fp.dynamic_torque[i] > fp.static_torque[i])
+                throw ParameterError(at + ".dynamic", "must be in [0, static = " + num(fp.static_torque[i]) +
+                                                          "], got " + num(fp.dynamic_torque[i]));
+        }
+    }
+}
+
+void validate(const Inputs& in) {
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Input) check_range(v, get_input(in, v));
+    }
+}
+
+}  // namespace drillstring

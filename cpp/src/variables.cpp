@@ -1,0 +1,228 @@
+#include "drillstring/variables.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "drillstring/errors.hpp"
+
+namespace drillstring {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const Parameters kDefaults{};
+
+// One helper per kind keeps the table to one entry per variable.
+VariableInfo real_param(const char* n, const char* unit, const char* d, double Parameters::*m, double lo,
+                        double hi, bool lo_incl = true) {
+    return {n, Causality::Parameter, VarType::Real, unit, d, kDefaults.*m, lo, hi, lo_incl, m, nullptr, nullptr,
+            nullptr};
+}
+VariableInfo int_param(const char* n, const char* d, int Parameters::*m, double lo, double hi) {
+    return {n, Causality::Parameter, VarType::Integer, "", d, static_cast<double>(kDefaults.*m), lo, hi, true,
+            nullptr, m, nullptr, nullptr};
+}
+VariableInfo input(const char* n, const char* unit, const char* d, double Inputs::*m, double lo) {
+    return {n, Causality::Input, VarType::Real, unit, d, 0.0, lo, kInf, true, nullptr, nullptr, m, nullptr};
+}
+VariableInfo output(const char* n, const char* unit, const char* d, double Outputs::*m) {
+    return {n, Causality::Output, VarType::Real, unit, d, kNaN, -kInf, kInf, true, nullptr, nullptr, nullptr, m};
+}
+
+using P = Parameters;
+const VariableInfo kTable[] = {
+    // --- inputs
+    input("topdrive.motor_torque", "N.m", "Motor torque on the top-drive inertia (topdrive.mode 0)",
+          &Inputs::motor_torque, -kInf),
+    input("topdrive.speed_command", "rad/s", "Top speed command (topdrive.mode 1 and 2)", &Inputs::speed_command,
+          -kInf),
+    input("bit.weight_on_bit", "N", "Weight on bit (bit.model 1)", &Inputs::weight_on_bit, 0.0),
+    // --- outputs
+    output("topdrive.speed", "rad/s", "Angular speed of the top of the string", &Outputs::topdrive_speed),
+    output("topdrive.torque", "N.m", "String torque at the top (what a torque sub measures)",
+           &Outputs::topdrive_torque),
+    output("bit.speed", "rad/s", "Angular speed of the bit", &Outputs::bit_speed),
+    output("bit.torque", "N.m", "Torque from the rock on the bit", &Outputs::bit_torque),
+    output("topdrive.angle", "rad", "Angle turned by the top of the string", &Outputs::topdrive_angle),
+    output("bit.angle", "rad", "Angle turned by the bit", &Outputs::bit_angle),
+    output("string.twist", "rad", "Twist of the string, topdrive.angle - bit.angle", &Outputs::string_twist),
+    output("side_friction.torque", "N.m", "Total side-friction torque on the string",
+           &Outputs::side_friction_torque),
+    output("string.stuck_fraction", "1", "Fraction of string nodes that are stuck",
+           &Outputs::string_stuck_fraction),
+    output("bit.stuck", "1", "1 while the bit is stuck, else 0", &Outputs::bit_stuck),
+    output("string.energy", "J", "Elastic and kinetic energy of string, top drive and bit",
+           &Outputs::string_energy),
+    // --- parameters: top drive
+    int_param("topdrive.mode", "0 motor torque on top-drive inertia, 1 prescribed speed, 2 viscous coupling",
+              &P::topdrive_mode, 0, 2),
+    real_param("topdrive.inertia", "kg.m2", "Top-drive inertia I_TD (mode 0)", &P::topdrive_inertia, 0.0, 1e9),
+    real_param("topdrive.coupling_damping", "N.m.s/rad", "Viscous coupling c_a to the speed command (mode 2)",
+               &P::topdrive_coupling_damping, 0.0, 1e12),
+    // --- geometry
+    real_param("pipe.length", "m", "Drill-pipe length", &P::pipe_length, 0.0, 1e5, false),
+    real_param("pipe.outer_diameter", "m", "Drill-pipe outer diameter", &P::pipe_outer_diameter, 0.0, 2.0, false),
+    real_param("pipe.inner_diameter", "m", "Drill-pipe inner diameter (< outer)", &P::pipe_inner_diameter, 0.0, 2.0),
+    real_param("bha.length", "m", "BHA (collar) length below the pipe, 0 = uniform string", &P::bha_length, 0.0,
+               1e5),
+    real_param("bha.outer_diameter", "m", "BHA outer diameter", &P::bha_outer_diameter, 0.0, 2.0, false),
+    real_param("bha.inner_diameter", "m", "BHA inner diameter (< outer)", &P::bha_inner_diameter, 0.0, 2.0),
+    real_param("material.density", "kg/m3", "Density of the string material", &P::material_density, 0.0, 3e4,
+               false),
+    real_param("material.shear_modulus", "Pa", "Shear modulus of the string material", &P::material_shear_modulus,
+               0.0, 1e13, false),
+    real_param("bit.inertia", "kg.m2", "Lumped inertia at the bit, added to the BHA (0 = free end)",
+               &P::bit_inertia, 0.0, 1e9),
+    // --- side friction and damping
+    real_param("well.inclination", "rad", "Constant well inclination from vertical", &P::well_inclination, 0.0,
+               3.14159265358979323846),
+    real_param("mud.density", "kg/m3", "Mud density (buoyancy)", &P::mud_density, 0.0, 3e4),
+    real_param("side_friction.static_coefficient", "1", "Static side-friction coefficient mu_s",
+               &P::side_friction_static_coefficient, 0.0, 10.0),
+    real_param("side_friction.dynamic_coefficient", "1", "Dynamic side-friction coefficient mu_d (<= mu_s)",
+               &P::side_friction_dynamic_coefficient, 0.0, 10.0),
+    real_param("side_friction.transition_speed", "rad/s", "Stick band omega_c of the Coulomb inclusion",
+               &P::side_friction_transition_speed, 0.0, 1e3),
+    real_param("damping.viscous", "1/s", "Distributed viscous damping k_t", &P::damping_viscous, 0.0, 1e4),
+    // --- bit
+    int_param("bit.model", "0 none (off bottom), 1 velocity-weakening bit friction", &P::bit_model, 0, 1),
+    real_param("bit.radius", "m", "Bit radius R_b", &P::bit_radius, 0.0, 2.0, false),
+    real_param("bit.static_friction_coefficient", "1", "Static bit friction coefficient mu_sb",
+               &P::bit_static_friction_coefficient, 0.0, 10.0),
+    real_param("bit.coulomb_friction_coefficient", "1", "Coulomb bit friction coefficient mu_cb",
+               &P::bit_coulomb_friction_coefficient, 0.0, 10.0),
+    real_param("bit.friction_decay", "s/rad", "Velocity-weakening rate gamma_b/v_f", &P::bit_friction_decay, 0.0,
+               1e4),
+    real_param("bit.viscous_damping", "N.m.s/rad", "Viscous bit damping c_b", &P::bit_viscous_damping, 0.0, 1e9),
+    // --- solver and initial state
+    real_param("solver.cell_length", "m", "Target cell length (Courant number 1 fixes the time step)",
+               &P::solver_cell_length, 0.0, 1e4, false),
+    real_param("initial.speed", "rad/s", "Initial rigid rotation speed of string, top drive and bit",
+               &P::initial_speed, -1e4, 1e4),
+};
+
+constexpr std::size_t kCount = sizeof(kTable) / sizeof(kTable[0]);
+
+// FNV-1a, 64 bit.
+struct Fnv {
+    std::uint64_t h;
+    void add(const void* data, std::size_t n) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < n; ++i) {
+            h ^= p[i];
+            h *= 1099511628211ull;
+        }
+    }
+    void add(const char* s) { add(s, std::char_traits<char>::length(s) + 1); }
+    void add(double x) {
+        char buf[40];
+        int n = std::snprintf(buf, sizeof buf, "%.17g", x);
+        add(buf, static_cast<std::size_t>(n) + 1);
+    }
+};
+
+std::string fmt_range(const VariableInfo& v) {
+    std::ostringstream os;
+    os.precision(10);
+    os << (v.min_inclusive ? "[" : "(") << v.min << ", " << v.max << "]";
+    return os.str();
+}
+
+}  // namespace
+
+const VariableInfo* variable_table() { return kTable; }
+std::size_t variable_count() { return kCount; }
+std::uint32_t value_reference(std::size_t index) { return static_cast<std::uint32_t>(index + 1); }
+
+std::optional<std::size_t> variable_index(std::string_view name) {
+    for (std::size_t i = 0; i < kCount; ++i)
+        if (name == kTable[i].name) return i;
+    return std::nullopt;
+}
+const VariableInfo* find_variable(std::string_view name) {
+    auto i = variable_index(name);
+    return i ? &kTable[*i] : nullptr;
+}
+const VariableInfo* find_variable(std::uint32_t vr) {
+    return (vr >= 1 && vr <= kCount) ? &kTable[vr - 1] : nullptr;
+}
+
+std::string instantiation_token() {
+    Fnv a{14695981039346656037ull}, b{0x9e3779b97f4a7c15ull};
+    for (std::size_t i = 0; i < kCount; ++i) {
+        const auto& v = kTable[i];
+        for (Fnv* f : {&a, &b}) {
+            f->add(v.name);
+            f->add(to_string(v.causality));
+            f->add(to_string(v.type));
+            f->add(v.unit);
+            f->add(v.start);
+            f->add(v.min);
+            f->add(v.max);
+            f->add(v.min_inclusive ? "incl" : "excl");
+        }
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "{%08llx-%04llx-%04llx-%04llx-%012llx}",
+                  static_cast<unsigned long long>(a.h >> 32), static_cast<unsigned long long>((a.h >> 16) & 0xffff),
+                  static_cast<unsigned long long>(a.h & 0xffff), static_cast<unsigned long long>(b.h >> 48),
+                  static_cast<unsigned long long>(b.h & 0xffffffffffffull));
+    return buf;
+}
+
+void check_range(const VariableInfo& v, double x) {
+    if (!std::isfinite(x)) throw ParameterError(v.name, "must be finite, got " + std::to_string(x));
+    const bool lo_ok = v.min_inclusive ? x >= v.min : x > v.min;
+    if (!lo_ok || x > v.max) {
+        std::ostringstream os;
+        os.precision(10);
+        os << "must be in " << fmt_range(v) << ", got " << x;
+        throw ParameterError(v.name, os.str());
+    }
+    if (v.type == VarType::Integer && x != std::floor(x)) {
+        throw ParameterError(v.name, "must be an integer in " + fmt_range(v) + ", got " + std::to_string(x));
+    }
+}
+
+double get_parameter(const Parameters& p, const VariableInfo& v) {
+    if (v.real_parameter) return p.*v.real_parameter;
+    if (v.integer_parameter) return p.*v.integer_parameter;
+    throw ParameterError(v.name, "is not a parameter");
+}
+void set_parameter(Parameters& p, const VariableInfo& v, double x) {
+    if (!v.real_parameter && !v.integer_parameter) throw ParameterError(v.name, "is not a parameter");
+    check_range(v, x);
+    if (v.real_parameter)
+        p.*v.real_parameter = x;
+    else
+        p.*v.integer_parameter = static_cast<int>(x);
+}
+double get_input(const Inputs& in, const VariableInfo& v) {
+    if (!v.input) throw ParameterError(v.name, "is not an input");
+    return in.*v.input;
+}
+void set_input(Inputs& in, const VariableInfo& v, double x) {
+    if (!v.input) throw ParameterError(v.name, "is not an input");
+    check_range(v, x);
+    in.*v.input = x;
+}
+double get_output(const Outputs& out, const VariableInfo& v) {
+    if (!v.output) throw ParameterError(v.name, "is not an output");
+    return out.*v.output;
+}
+
+const char* to_string(Causality c) {
+    switch (c) {
+        case Causality::Parameter: return "parameter";
+        case Causality::CalculatedParameter: return "calculatedParameter";
+        case Causality::Input: return "input";
+        case Causality::Output: return "output";
+    }
+    return "?";
+}
+const char* to_string(VarType t) { return t == VarType::Real ? "Real" : "Integer"; }
+
+}  // namespace drillstring

@@ -1,0 +1,417 @@
+// drillstring._core: thin pybind11 bindings over the simulator facade (cpp/include/drillstring).
+// Names come from the variable table; core errors (ParameterError, StateError) become ValueError.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <string>
+
+#include "drillstring/errors.hpp"
+#include "drillstring/modes.hpp"
+#include "drillstring/run.hpp"
+#include "drillstring/simulator.hpp"
+#include "drillstring/variables.hpp"
+
+namespace py = pybind11;
+using namespace drillstring;
+
+namespace {
+
+py::array_t<double> to_array(const std::vector<double>& v) {
+    py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+}
+
+std::vector<double> to_vector(const py::handle& obj, const std::string& name) {
+    try {
+        auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+        if (!arr) throw py::value_error(name + ": must be a sequence of numbers");
+        if (arr.ndim() > 1) throw py::value_error(name + ": must be one-dimensional");
+        return std::vector<double>(arr.data(), arr.data() + arr.size());
+    } catch (py::error_already_set&) {
+        throw py::value_error(name + ": must be a sequence of numbers");
+    }
+}
+
+double to_number(const py::handle& obj, const std::string& name) {
+    if (py::isinstance<py::bool_>(obj) || py::isinstance<py::int_>(obj) || py::isinstance<py::float_>(obj))
+        return obj.cast<double>();
+    try {
+        return py::float_(py::reinterpret_borrow<py::object>(obj)).cast<double>();
+    } catch (py::error_already_set&) {
+        throw py::value_error(name + ": must be a number, got " + std::string(py::str(py::type::of(obj))));
+    }
+}
+
+const VariableInfo& lookup(const std::string& name) {
+    const VariableInfo* v = find_variable(name);
+    if (!v) throw py::value_error("unknown variable '" + name + "'");
+    return *v;
+}
+
+Section section_from_dict(const py::dict& d, std::size_t index, const Parameters& base) {
+    Section s;
+    s.name = "section" + std::to_string(index);
+    s.density = base.material_density;
+    s.shear_modulus = base.material_shear_modulus;
+    const std::string prefix = "sections[" + std::to_string(index) + "]";
+    for (auto item : d) {
+        const std::string key = py::str(item.first);
+        if (key == "name") {
+            s.name = py::str(item.second);
+            continue;
+        }
+        const double x = to_number(item.second, prefix + "." + key);
+        if (key == "length") s.length = x;
+        else if (key == "outer_diameter") s.outer_diameter = x;
+        else if (key == "inner_diameter") s.inner_diameter = x;
+        else if (key == "density") s.density = x;
+        else if (key == "shear_modulus") s.shear_modulus = x;
+        else
+            throw py::value_error(prefix + ": unknown key '" + key +
+                                  "' (allowed: name, length, outer_diameter, inner_diameter, density, shear_modulus)");
+    }
+    return s;
+}
+
+Parameters parameters_from(const py::dict& params, const py::object& sections, const py::object& profile) {
+    Parameters p;
+    for (auto item : params) {
+        const std::string name = py::str(item.first);
+        const VariableInfo* v = find_variable(name);
+        if (!v) throw py::value_error("unknown parameter '" + name + "'");
+        if (v->causality != Causality::Parameter)
+            throw py::value_error("'" + name + "' is an " + to_string(v->causality) + ", not a parameter");
+        set_parameter(p, *v, to_number(item.second, name));
+    }
+    if (!sections.is_none()) {
+        std::size_t i = 0;
+        for (auto item : sections) {
+            if (!py::isinstance<py::dict>(item)) throw py::value_error("sections: each section must be a dict");
+            p.sections.push_back(section_from_dict(py::reinterpret_borrow<py::dict>(item), i++, p));
+        }
+        if (p.sections.empty()) throw py::value_error("sections: must not be empty when given");
+    }
+    if (!profile.is_none()) {
+        auto d = profile.cast<py::dict>();
+        for (auto item : d) {
+            const std::string key = py::str(item.first);
+            if (key != "depth" && key != "static" && key != "dynamic")
+                throw py::value_error("side_friction_profile: unknown key '" + key + "' (allowed: depth, static, dynamic)");
+        }
+        for (const char* key : {"depth", "static", "dynamic"})
+            if (!d.contains(key))
+                throw py::value_error(std::string("side_friction_profile: missing '") + key + "'");
+        p.side_friction_profile.depth = to_vector(d["depth"], "side_friction_profile.depth");
+        p.side_friction_profile.static_torque = to_vector(d["static"], "side_friction_profile.static");
+        p.side_friction_profile.dynamic_torque = to_vector(d["dynamic"], "side_friction_profile.dynamic");
+        if (p.side_friction_profile.depth.empty()) throw py::value_error("side_friction_profile: must not be empty");
+    }
+    validate(p);
+    return p;
+}
+
+py::dict section_dict(const Section& s) {
+    py::dict d;
+    d["name"] = s.name;
+    d["length"] = s.length;
+    d["outer_diameter"] = s.outer_diameter;
+    d["inner_diameter"] = s.inner_diameter;
+    d["density"] = s.density;
+    d["shear_modulus"] = s.shear_modulus;
+    d["polar_moment"] = s.polar_moment();
+    d["wave_speed"] = s.wave_speed();
+    d["impedance"] = s.impedance();
+    d["travel_time"] = s.travel_time();
+    return d;
+}
+
+py::dict profile_dict(const Profile& p) {
+    py::dict d;
+    d["depth"] = to_array(p.depth);
+    d["speed"] = to_array(p.speed);
+    d["torque"] = to_array(p.torque);
+    return d;
+}
+
+struct PyState {
+    State state;
+    std::uint64_t grid_key;
+};
+
+class Core {
+public:
+    Core(const py::dict& params, const py::object& sections, const py::object& profile, double start_time)
+        : sim_(parameters_from(params, sections, profile), start_time) {}
+
+    void set_input(const std::string& name, const py::handle& value) {
+        const VariableInfo& v = lookup(name);
+        if (v.causality != Causality::Input) throw py::value_error("'" + name + "' is not an input");
+        Inputs in = sim_.inputs();
+        set_input_value(in, v, to_number(value, name));
+        sim_.set_inputs(in);
+    }
+    static void set_input_value(Inputs& in, const VariableInfo& v, double x) { drillstring::set_input(in, v, x); }
+
+    double get(const std::string& name) const {
+        const VariableInfo& v = lookup(name);
+        switch (v.causality) {
+            case Causality::Input: return get_input(sim_.inputs(), v);
+            case Causality::Output: return get_output(sim_.outputs(), v);
+            default: return get_parameter(sim_.parameters(), v);
+        }
+    }
+
+    py::dict outputs() const {
+        const Outputs o = sim_.outputs();
+        py::dict d;
+        for (std::size_t i = 0; i < variable_count(); ++i) {
+            const VariableInfo& v = variable_table()[i];
+            if (v.causality == Causality::Output) d[v.name] = get_output(o, v);
+        }
+        return d;
+    }
+
+    py::dict parameters() const {
+        py::dict d;
+        for (std::size_t i = 0; i < variable_count(); ++i) {
+            const VariableInfo& v = variable_table()[i];
+            if (v.causality == Causality::Parameter) {
+                const double x = get_parameter(sim_.parameters(), v);
+                if (v.type == VarType::Integer) d[v.name] = static_cast<int>(x); else d[v.name] = x;
+            }
+        }
+        return d;
+    }
+
+    py::dict grid() const {
+        const Grid& g = sim_.grid();
+        py::dict d;
+        d["dt"] = g.dt;
+        d["segments"] = g.segments;
+        d["depth"] = to_array(g.node_depth);
+        d["node_static_capacity"] = to_array(g.node_static);
+        d["node_dynamic_torque"] = to_array(g.node_dynamic);
+        d["segment_impedance"] = to_array(g.seg_impedance);
+        py::list secs;
+        const auto sections = sim_.parameters().effective_sections();
+        std::size_t k = 0;
+        for (const Section& s : sections) {
+            if (s.length <= 0.0) continue;
+            py::dict sd = section_dict(s);
+            const SectionSpan& span = g.sections[k++];
+            sd["first_segment"] = span.first_segment;
+            sd["cells"] = span.cells;
+            sd["cell_length"] = span.cell_length;
+            sd["grid_travel_time"] = span.grid_travel_time;
+            secs.append(sd);
+        }
+        d["sections"] = secs;
+        d["total_static_capacity"] = g.total_static_capacity();
+        return d;
+    }
+
+    py::dict run(double t_end, double output_interval, const py::dict& inputs, const py::object& profile_times,
+                 const py::object& progress) {
+        RunSpec spec;
+        spec.t_end = t_end;
+        spec.output_interval = output_interval;
+        for (auto item : inputs) {
+            const std::string name = py::str(item.first);
+            const VariableInfo& v = lookup(name);
+            if (v.causality != Causality::Input) throw py::value_error("'" + name + "' is not an input");
+            InputSchedule s;
+            s.variable = &v;
+            py::handle value = item.second;
+            if (py::isinstance<py::tuple>(value) || py::isinstance<py::list>(value)) {
+                auto seq = py::reinterpret_borrow<py::sequence>(value);
+                if (seq.size() != 2)
+                    throw py::value_error(name + ": give a constant or a pair (times, values)");
+                s.times = to_vector(seq[0], name + " times");
+                s.values = to_vector(seq[1], name + " values");
+            } else {
+                s.times = {0.0};
+                s.values = {to_number(value, name)};
+            }
+            spec.inputs.push_back(std::move(s));
+        }
+        if (!profile_times.is_none()) spec.profile_times = to_vector(profile_times, "profile_times");
+        std::function<bool(double)> cb;
+        if (!progress.is_none()) cb = [progress](double f) { return !py::bool_(progress(f)).equal(py::bool_(false)); };
+        RunResult r = drillstring::run(sim_, spec, cb);
+        py::dict d;
+        d["time"] = to_array(r.time);
+        for (std::size_t i = 0; i < r.variables.size(); ++i) d[r.variables[i]->name] = to_array(r.values[i]);
+        d["profile_times"] = to_array(r.profile_times);
+        const std::size_t nodes = sim_.grid().nodes();
+        py::array_t<double> ps({static_cast<py::ssize_t>(r.profiles.size()), static_cast<py::ssize_t>(nodes)});
+        py::array_t<double> pt({static_cast<py::ssize_t>(r.profiles.size()), static_cast<py::ssize_t>(nodes)});
+        for (std::size_t k = 0; k < r.profiles.size(); ++k) {
+            std::copy(r.profiles[k].speed.begin(), r.profiles[k].speed.end(), ps.mutable_data(k, 0));
+            std::copy(r.profiles[k].torque.begin(), r.profiles[k].torque.end(), pt.mutable_data(k, 0));
+        }
+        d["profile_speed"] = ps;
+        d["profile_torque"] = pt;
+        d["profile_depth"] = to_array(sim_.grid().node_depth);
+        return d;
+    }
+
+    PyState get_state() const { return {sim_.state(), sim_.grid_key()}; }
+    void set_state(const PyState& s) {
+        if (s.grid_key != sim_.grid_key()) throw py::value_error("state belongs to a simulator with another grid");
+        sim_.set_state(s.state);
+    }
+    py::bytes serialize_state() const {
+        const auto bytes = sim_.serialize_state();
+        return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    }
+    void deserialize_state(const py::bytes& b) {
+        const std::string s = b;
+        sim_.deserialize_state(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+    }
+
+    Simulator& sim() { return sim_; }
+    const Simulator& sim() const { return sim_; }
+
+private:
+    Simulator sim_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "drillstring core: distributed torsional drill-string solver (C++/Eigen)";
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const ParameterError& e) {
+            PyErr_SetString(PyExc_ValueError, e.what());
+        } catch (const StateError& e) {
+            PyErr_SetString(PyExc_ValueError, e.what());
+        }
+    });
+
+    m.def("variable_table", []() {
+        py::list out;
+        for (std::size_t i = 0; i < variable_count(); ++i) {
+            const VariableInfo& v = variable_table()[i];
+            py::dict d;
+            d["name"] = v.name;
+            d["value_reference"] = value_reference(i);
+            d["causality"] = to_string(v.causality);
+            d["type"] = to_string(v.type);
+            d["unit"] = v.unit;
+            d["description"] = v.description;
+            d["start"] = v.start;
+            d["min"] = v.min;
+            d["max"] = v.max;
+            d["min_inclusive"] = v.min_inclusive;
+            out.append(d);
+        }
+        return out;
+    });
+    m.def("instantiation_token", &instantiation_token);
+    m.def("state_format_version", []() { return kStateFormatVersion; });
+
+    m.def(
+        "sections_of",
+        [](const py::dict& params, const py::object& sections) {
+            const Parameters p = parameters_from(params, sections, py::none());
+            py::list out;
+            for (const Section& s : p.effective_sections())
+                if (s.length > 0.0) out.append(section_dict(s));
+            return out;
+        },
+        py::arg("parameters"), py::arg("sections") = py::none(),
+        "The sections a parameter set describes, with J, impedance, wave speed and travel time.");
+
+    m.def(
+        "natural_frequencies",
+        [](const py::list& sections, const std::string& top, double top_inertia, double bit_inertia, int count) {
+            std::vector<Section> secs;
+            Parameters base;
+            std::size_t i = 0;
+            for (auto item : sections) secs.push_back(section_from_dict(item.cast<py::dict>(), i++, base));
+            TopCondition tc;
+            if (top == "clamped") tc = TopCondition::Clamped;
+            else if (top == "free") tc = TopCondition::Free;
+            else if (top == "inertia") tc = TopCondition::Inertia;
+            else throw py::value_error("top: must be 'clamped', 'free' or 'inertia', got '" + top + "'");
+            if (!(bit_inertia >= 0.0) || !std::isfinite(bit_inertia))
+                throw py::value_error("bit_inertia: must be finite and >= 0");
+            if (!(top_inertia >= 0.0) || !std::isfinite(top_inertia))
+                throw py::value_error("top_inertia: must be finite and >= 0");
+            return to_array(natural_frequencies(secs, tc, top_inertia, bit_inertia, count));
+        },
+        py::arg("sections"), py::arg("top") = "clamped", py::arg("top_inertia") = 0.0, py::arg("bit_inertia") = 0.0,
+        py::arg("count") = 5, "Natural frequencies [rad/s] of an undamped string by transfer matrices.");
+
+    py::class_<PyState>(m, "State", "A full copy of the simulator state (copyable; see Core.serialize_state).")
+        .def("copy", [](const PyState& s) { return s; })
+        .def("__copy__", [](const PyState& s) { return s; })
+        .def("__deepcopy__", [](const PyState& s, py::dict) { return s; })
+        .def("__eq__", [](const PyState& a, const PyState& b) { return a.grid_key == b.grid_key && a.state == b.state; })
+        .def_property_readonly("step", [](const PyState& s) { return s.state.step; })
+        .def_property_readonly("down", [](const PyState& s) { return to_array(s.state.down); })
+        .def_property_readonly("up", [](const PyState& s) { return to_array(s.state.up); })
+        .def_property_readonly("speed", [](const PyState& s) { return to_array(s.state.speed); })
+        .def(
+            "with_waves",
+            [](const PyState& s, const py::object& down, const py::object& up, const py::object& speed) {
+                PyState out = s;
+                auto replace = [](std::vector<double>& dst, const py::object& src, const char* name) {
+                    if (src.is_none()) return;
+                    std::vector<double> v = to_vector(src, name);
+                    if (v.size() != dst.size())
+                        throw py::value_error(std::string(name) + ": must have length " + std::to_string(dst.size()));
+                    for (double x : v)
+                        if (!std::isfinite(x)) throw py::value_error(std::string(name) + ": must be finite");
+                    dst = std::move(v);
+                };
+                replace(out.state.down, down, "down");
+                replace(out.state.up, up, "up");
+                replace(out.state.speed, speed, "speed");
+                return out;
+            },
+            py::arg("down") = py::none(), py::arg("up") = py::none(), py::arg("speed") = py::none(),
+            "A copy with the down-going (α) / up-going (β) invariants per segment or node speeds replaced.");
+
+    py::class_<Core>(m, "Core", "The simulator facade: parameters → grid → step/advance → outputs, state copy/restore.")
+        .def(py::init<const py::dict&, const py::object&, const py::object&, double>(), py::arg("parameters"),
+             py::arg("sections") = py::none(), py::arg("side_friction_profile") = py::none(),
+             py::arg("start_time") = 0.0)
+        .def_property_readonly("dt", [](const Core& c) { return c.sim().dt(); })
+        .def_property_readonly("time", [](const Core& c) { return c.sim().time(); })
+        .def_property_readonly("step_count", [](const Core& c) { return c.sim().step_count(); })
+        .def("set_input", &Core::set_input, py::arg("name"), py::arg("value"))
+        .def("get", &Core::get, py::arg("name"))
+        .def("outputs", &Core::outputs)
+        .def("parameters", &Core::parameters)
+        .def("grid", &Core::grid)
+        .def("profile", [](const Core& c) { return profile_dict(c.sim().profile()); })
+        .def(
+            "step",
+            [](Core& c, long long n) {
+                if (n < 0) throw py::value_error("n: must be >= 0");
+                py::gil_scoped_release release;
+                c.sim().step(n);
+            },
+            py::arg("n") = 1)
+        .def(
+            "advance_to",
+            [](Core& c, double t) {
+                py::gil_scoped_release release;
+                return c.sim().advance_to(t);
+            },
+            py::arg("t"))
+        .def("reset", [](Core& c, double t0) { c.sim().reset(t0); }, py::arg("start_time") = 0.0)
+        .def("run", &Core::run, py::arg("t_end"), py::arg("output_interval"), py::arg("inputs") = py::dict(),
+             py::arg("profile_times") = py::none(), py::arg("progress") = py::none())
+        .def("get_state", &Core::get_state)
+        .def("set_state", &Core::set_state, py::arg("state"))
+        .def("serialize_state", &Core::serialize_state)
+        .def("deserialize_state", &Core::deserialize_state, py::arg("data"));
+}
