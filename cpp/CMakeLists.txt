@@ -19,6 +19,5 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 if(DRILLSTRING_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

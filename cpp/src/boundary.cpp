@@ -32,6 +32,7 @@ EndNodeResult solve_top(const Parameters& p, const Grid& g, const Inputs& in, do
             r.omega = s.omega;
             r.wave_torque = beta_in + z * s.omega;
             r.torque = r.wave_torque + s.reaction + d * s.omega;
+            r.side_friction = s.reaction;
             break;
         }
         case TopDriveMode::PrescribedSpeed: {
@@ -39,6 +40,7 @@ EndNodeResult solve_top(const Parameters& p, const Grid& g, const Inputs& in, do
             const double q = in.speed_command == 0.0 ? 0.0 : sign_of(in.speed_command) * c_d;
             r.wave_torque = beta_in + z * r.omega;
             r.torque = r.wave_torque + q + d * r.omega;
+            r.side_friction = q;
             break;
         }
         case TopDriveMode::ViscousCoupling: {
@@ -49,6 +51,7 @@ EndNodeResult solve_top(const Parameters& p, const Grid& g, const Inputs& in, do
             r.omega = s.omega;
             r.wave_torque = beta_in + z * s.omega;
             r.torque = ca * (in.speed_command - s.omega);
+            r.side_friction = s.reaction;
             break;
         }
     }
@@ -82,6 +85,7 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
     r.wave_torque = alpha_in - z * s.omega;
     r.torque = c_b * s.omega + q_bit;
     r.outgoing = alpha_in - 2.0 * z * s.omega;
+    r.side_friction = s.reaction - q_bit;
     return r;
 }
 

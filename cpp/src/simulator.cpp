@@ -70,6 +70,8 @@ void Simulator::step() {
     s.top_wave_torque = top.wave_torque;
     s.bit_wave_torque = bit.wave_torque;
     s.top_torque = top.torque;
+    s.top_side_friction = top.side_friction;
+    s.bit_side_friction = bit.side_friction;
     s.bit_torque = bit.torque;
     s.top_angle += 0.5 * grid_.dt * (w_top_old + top.omega);
     s.bit_angle += 0.5 * grid_.dt * (w_bit_old + bit.omega);
@@ -103,28 +105,30 @@ Outputs Simulator::outputs() const {
     o.bit_angle = s.bit_angle;
     o.string_twist = s.top_angle - s.bit_angle;
     o.bit_stuck = s.speed.back() == 0.0 ? 1.0 : 0.0;
-    // Side friction: sliding nodes carry C_d·sgn ω; stuck ones the reaction that holds them, i.e. the torque
-    // imbalance across the node clamped to the static capacity.
-    double friction = 0.0, energy = 0.0;
-    std::size_t stuck = 0;
-    for (std::size_t j = 0; j <= n; ++j) {
+    // Side friction: interior nodes carry the torque imbalance across them (C_d·sgn ω when sliding, the
+    // holding reaction when stuck); the end nodes' reactions were recorded by their solves.
+    double friction = s.top_side_friction + s.bit_side_friction, energy = 0.0;
+    std::size_t stuck = (s.speed.front() == 0.0) + (s.speed.back() == 0.0);
+    for (std::size_t j = 1; j < n; ++j) {
         const double w = s.speed[j];
-        if (w != 0.0) {
-            friction += sign_of(w) * grid_.node_dynamic[j];
-        } else {
-            ++stuck;
-            const double above = j > 0 ? s.up[j - 1] + grid_.seg_impedance[j - 1] * w : 0.0;
-            const double below = j < n ? s.down[j] - grid_.seg_impedance[j] * w : 0.0;
-            const double imbalance = (j == 0 || j == n) ? 0.0 : above - below;
-            friction += std::max(-grid_.node_static[j], std::min(grid_.node_static[j], imbalance));
-        }
+        const double above = s.up[j - 1] + grid_.seg_impedance[j - 1] * w;
+        const double below = s.down[j] - grid_.seg_impedance[j] * w;
+        friction += above - below - grid_.node_viscous[j] * w;
+        stuck += (w == 0.0);
     }
     for (std::size_t j = 0; j < n; ++j)
         energy += (s.down[j] * s.down[j] + s.up[j] * s.up[j]) / (4.0 * grid_.seg_impedance[j]);
     energy *= grid_.dt;
+    // A lumped inertia under the trapezoidal rule stores ½·I·(ω + u·dt/(2I))², u the torque driving it
+    // through the waves: the energy its discretisation conserves exactly (its wave-digital form).
+    auto lumped = [&](double inertia, double omega, double u) {
+        if (inertia <= 0.0) return 0.0;
+        const double v = omega + u * grid_.dt / (2.0 * inertia);
+        return 0.5 * inertia * v * v;
+    };
     if (params_.topdrive_mode == static_cast<int>(TopDriveMode::MotorTorque))
-        energy += 0.5 * params_.topdrive_inertia * o.topdrive_speed * o.topdrive_speed;
-    energy += 0.5 * params_.bit_inertia * o.bit_speed * o.bit_speed;
+        energy += lumped(params_.topdrive_inertia, o.topdrive_speed, s.inputs.motor_torque - s.top_wave_torque);
+    energy += lumped(params_.bit_inertia, o.bit_speed, s.bit_wave_torque);
     o.side_friction_torque = friction;
     o.string_stuck_fraction = static_cast<double>(stuck) / static_cast<double>(n + 1);
     o.string_energy = energy;

@@ -70,7 +70,8 @@ bool State::operator==(const State& o) const {
     return step == o.step && start_time == o.start_time && down == o.down && up == o.up && speed == o.speed &&
            top_wave_torque == o.top_wave_torque && bit_wave_torque == o.bit_wave_torque &&
            top_torque == o.top_torque && bit_torque == o.bit_torque && top_angle == o.top_angle &&
-           bit_angle == o.bit_angle && inputs.motor_torque == o.inputs.motor_torque &&
+           bit_angle == o.bit_angle && top_side_friction == o.top_side_friction &&
+           bit_side_friction == o.bit_side_friction && inputs.motor_torque == o.inputs.motor_torque &&
            inputs.speed_command == o.inputs.speed_command && inputs.weight_on_bit == o.inputs.weight_on_bit;
 }
 
@@ -85,6 +86,7 @@ std::vector<std::uint8_t> serialize(const State& s, std::uint64_t grid_key) {
     w.vec(s.up);
     w.vec(s.speed);
     for (double x : {s.top_wave_torque, s.bit_wave_torque, s.top_torque, s.bit_torque, s.top_angle, s.bit_angle,
+                     s.top_side_friction, s.bit_side_friction,
                      s.inputs.motor_torque, s.inputs.speed_command, s.inputs.weight_on_bit})
         w.f64(x);
     return std::move(w.out);
@@ -111,6 +113,8 @@ State deserialize(const std::uint8_t* data, std::size_t size, std::uint64_t grid
     s.bit_torque = r.f64();
     s.top_angle = r.f64();
     s.bit_angle = r.f64();
+    s.top_side_friction = r.f64();
+    s.bit_side_friction = r.f64();
     s.inputs.motor_torque = r.f64();
     s.inputs.speed_command = r.f64();
     s.inputs.weight_on_bit = r.f64();

@@ -15,6 +15,7 @@ struct EndNodeResult {
     double wave_torque;  // torque carried by the waves at the node (for the next trapezoidal step)
     double torque;       // reported torque (topdrive.torque, or bit.torque at the bit)
     double outgoing;     // outgoing invariant: α into segment 0 (top) or β into segment N−1 (bit)
+    double side_friction;  // side-friction reaction Q of the node's half-cells
 };
 
 // beta_in: invariant arriving at node 0 from segment 0.

@@ -19,6 +19,7 @@ struct State {
     double top_torque = 0.0;       // reported topdrive.torque
     double bit_torque = 0.0;       // reported bit.torque
     double top_angle = 0.0, bit_angle = 0.0;  // rad
+    double top_side_friction = 0.0, bit_side_friction = 0.0;  // end-node side-friction reactions, N·m
     Inputs inputs;                 // held inputs
 
     bool operator==(const State& o) const;

@@ -1,0 +1,455 @@
+"""Independent NumPy implementation of the torsional scheme of docs/numerics.md.
+
+Written from the document only (not from cpp/), so that agreement with the C++ core is evidence that
+both implement the documented scheme.  It is deliberately plain: interior nodes are vectorised with
+numpy arrays, the two boundary nodes are solved with scalar Python code, and nothing is optimised
+beyond that.  It is used by tests/test_reference_numpy.py (agreement on random cases) and by
+benchmarks/bench_core.py (the "ratio against NumPy" figure).
+
+Usage::
+
+    ref = Reference(parameters, sections=None, side_friction_profile=None, start_time=0.0)
+    ref.set_input("topdrive.motor_torque", 1e3)
+    ref.step()
+    ref.outputs()          # dict of the output names of the variable table
+    simulate(parameters, n_steps, inputs={...})   # outputs per step as arrays
+
+Parameter names are those of the variable table.  Missing parameters take the defaults of
+``drillstring._core.variable_table()`` when the compiled package is importable (the table is the
+public contract, so re-typing the defaults here would only let them drift apart).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+G_ACC = 9.80665  # standard gravity, as in docs/numerics.md
+
+INPUT_NAMES = ("topdrive.motor_torque", "topdrive.speed_command", "bit.weight_on_bit")
+OUTPUT_NAMES = (
+    "topdrive.speed", "topdrive.torque", "bit.speed", "bit.torque", "topdrive.angle", "bit.angle",
+    "string.twist", "side_friction.torque", "string.stuck_fraction", "bit.stuck", "string.energy",
+)
+INTEGER_PARAMETERS = ("topdrive.mode", "bit.model")
+
+
+def default_table():
+    """(parameter defaults, input defaults) from the compiled variable table."""
+    from drillstring import _core  # imported lazily: the reference itself needs only numpy
+
+    params, inputs = {}, {}
+    for v in _core.variable_table():
+        if v["causality"] == "parameter":
+            params[v["name"]] = int(v["start"]) if v["type"] == "Integer" else float(v["start"])
+        elif v["causality"] == "input":
+            inputs[v["name"]] = float(v["start"])
+    return params, inputs
+
+
+def _round_half_away(x: float) -> int:
+    # The document says "round"; C/C++ std::round rounds halves away from zero, Python's round()
+    # rounds halves to even.  Use the former (a tie is practically impossible with real lengths,
+    # but the behaviour should not depend on the language).
+    return int(math.floor(x + 0.5))
+
+
+def _sgn(x: float) -> float:
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
+
+
+class Reference:
+    """One instance of the scheme: grid, state, and the step n → n+1."""
+
+    def __init__(self, parameters=None, sections=None, side_friction_profile=None, start_time=0.0,
+                 defaults=None):
+        if defaults is None:
+            defaults = default_table()
+        pdef, idef = defaults
+        p = dict(pdef)
+        for k, v in (parameters or {}).items():
+            if k not in p:
+                raise ValueError(f"unknown parameter {k!r}")
+            p[k] = v
+        for k in INTEGER_PARAMETERS:
+            p[k] = int(p[k])
+        self.p = p
+        self.inputs = dict(idef)
+        self.t0 = float(start_time)
+        self._build_grid(sections, side_friction_profile)
+        self.reset()
+
+    # ------------------------------------------------------------------ grid
+    def _sections(self, sections):
+        p = self.p
+        if sections is None:
+            sections = [
+                dict(name="pipe", length=p["pipe.length"], outer_diameter=p["pipe.outer_diameter"],
+                     inner_diameter=p["pipe.inner_diameter"], density=p["material.density"],
+                     shear_modulus=p["material.shear_modulus"]),
+                dict(name="bha", length=p["bha.length"], outer_diameter=p["bha.outer_diameter"],
+                     inner_diameter=p["bha.inner_diameter"], density=p["material.density"],
+                     shear_modulus=p["material.shear_modulus"]),
+            ]
+        out = []
+        for s in sections:
+            if float(s["length"]) <= 0.0:
+                continue  # "Sections of zero length are dropped."
+            od, id_ = float(s["outer_diameter"]), float(s["inner_diameter"])
+            rho, G, L = float(s["density"]), float(s["shear_modulus"]), float(s["length"])
+            J = math.pi / 32.0 * (od ** 4 - id_ ** 4)
+            c = math.sqrt(G / rho)
+            out.append(dict(length=L, od=od, id=id_, rho=rho, J=J, c=c,
+                            zeta=J * math.sqrt(G * rho), T=L / c,
+                            area=math.pi / 4.0 * (od ** 2 - id_ ** 2)))
+        if not out:
+            raise ValueError("string has no section of positive length")
+        return out
+
+    def _build_grid(self, sections, profile):
+        p = self.p
+        secs = self._sections(sections)
+        dt_target = p["solver.cell_length"] / max(s["c"] for s in secs)
+        counts = [max(1, _round_half_away(s["T"] / dt_target)) for s in secs]
+        # The total one-way travel time is exact on the grid: dt = ΣT / Σn.
+        self.dt = sum(s["T"] for s in secs) / sum(counts)
+        self.sections = secs
+        self.counts = counts
+        N = sum(counts)
+        self.N = N
+
+        zeta = np.empty(N)
+        dx = np.empty(N)
+        mid = np.empty(N)  # segment midpoint depths
+        Fc = np.empty(N)
+        Fd = np.empty(N)
+        node_depth = np.empty(N + 1)
+        j, top = 0, 0.0
+        sin_inc = math.sin(p["well.inclination"])
+        for s, n in zip(secs, counts):
+            h = s["length"] / n
+            k = np.arange(n)
+            zeta[j:j + n] = s["zeta"]
+            dx[j:j + n] = h
+            node_depth[j:j + n] = top + h * k
+            mid[j:j + n] = top + h * (k + 0.5)
+            if profile is None:
+                # Buoyed weight per metre times sin(inclination) is the normal force per metre; the
+                # Coulomb torque per metre acts at the outer radius.
+                w = (s["rho"] - p["mud.density"]) * G_ACC * s["area"]
+                normal = w * sin_inc
+                Fc[j:j + n] = p["side_friction.static_coefficient"] * normal * s["od"] / 2.0
+                Fd[j:j + n] = p["side_friction.dynamic_coefficient"] * normal * s["od"] / 2.0
+            j += n
+            top += s["length"]
+        node_depth[N] = top
+        if profile is not None:
+            xd = np.asarray(profile["depth"], float)
+            # np.interp is linear inside and constant beyond the ends, as the document asks.
+            Fc[:] = np.interp(mid, xd, np.asarray(profile["static"], float))
+            Fd[:] = np.interp(mid, xd, np.asarray(profile["dynamic"], float))
+        self.zeta, self.dx, self.depth = zeta, dx, node_depth
+        self.seg_static, self.seg_dynamic = Fc, Fd
+
+        # Node lumping: half of each adjacent segment (missing neighbours contribute nothing).
+        half_s = 0.5 * dx * Fc
+        half_d = 0.5 * dx * Fd
+        Cs = np.zeros(N + 1)
+        Cd = np.zeros(N + 1)
+        Cs[:-1] += half_s
+        Cs[1:] += half_s
+        Cd[:-1] += half_d
+        Cd[1:] += half_d
+        kt = p["damping.viscous"]
+        zsum = np.zeros(N + 1)
+        zsum[:-1] += zeta
+        zsum[1:] += zeta
+        self.node_static, self.node_dynamic = Cs, Cd
+        self.node_damping = kt * self.dt * zsum / 2.0
+
+        # Pre-computed interior quantities (nodes 1..N-1) for the vectorised update.
+        self._zl = zeta[:-1]            # ζ_{j-1}
+        self._zr = zeta[1:]             # ζ_j
+        self._Mi = self._zl + self._zr + self.node_damping[1:-1]
+        self._Csi = Cs[1:-1]
+        self._Cdi = Cd[1:-1]
+
+    # ----------------------------------------------------------------- state
+    def reset(self, start_time=None):
+        if start_time is not None:
+            self.t0 = float(start_time)
+        O = float(self.p["initial.speed"])
+        # Rigid rotation with zero torque: α = ζΩ0, β = −ζΩ0.
+        self.a = self.zeta * O
+        self.b = -self.zeta * O
+        self.w = np.full(self.N + 1, O)
+        self.top_wave = 0.0
+        self.bit_wave = 0.0
+        self.top_angle = 0.0
+        self.bit_angle = 0.0
+        self.n = 0
+        self._q_interior = np.zeros(max(self.N - 1, 0))
+        self._out = dict(top_torque=0.0, bit_torque=0.0, side=0.0, bit_stuck=(O == 0.0))
+        # Before the first step there is no node solve; report what the initial state implies: zero
+        # torque everywhere, no friction reaction, stuck iff not rotating.
+        self._stuck = np.full(self.N + 1, O == 0.0)
+
+    @property
+    def time(self):
+        return self.t0 + self.n * self.dt
+
+    def set_input(self, name, value):
+        if name not in self.inputs:
+            raise ValueError(f"unknown input {name!r}")
+        self.inputs[name] = float(value)
+
+    # ------------------------------------------------------- node friction law
+    @staticmethod
+    def _set_valued(M, R, Cs, f0, wprev, wc, root):
+        """Scalar set-valued node law of docs/numerics.md.
+
+        f0 = f(0+); root(r) solves M·u + f(u) = r for u > 0 given r > f(0+) (or r ≥ f_min).
+        Returns (ω, Q, stuck).
+        """
+        if abs(R) <= Cs:
+            if wprev == 0.0:
+                return 0.0, R, True
+            s = _sgn(wprev)
+            r = s * R
+            if r <= f0:
+                return 0.0, R, True
+            u, fu = root(r)
+            if u <= wc:
+                return 0.0, R, True
+            return s * u, s * fu, False
+        s = _sgn(R)
+        u, fu = root(abs(R))
+        return s * u, s * fu, False
+
+    @staticmethod
+    def _linear_root(M, f):
+        def root(r):
+            return (r - f) / M, f
+        return root
+
+    @staticmethod
+    def _bit_root(M, Cd, WR, mu_s, mu_c, gamma):
+        """Root of M·u + Cd + WR·(μc + (μs−μc)·exp(−γu)) = r, u > 0, by safeguarded Newton.
+
+        Bracket [0, (r − f_min)/M] with f_min the infimum of f over u > 0.  The iteration is run to
+        full double precision (not to a tolerance), so that the result does not depend on where the
+        C++ core happens to stop.
+        """
+        dmu = mu_s - mu_c
+
+        def f(u):
+            return Cd + WR * (mu_c + dmu * math.exp(-gamma * u))
+
+        if WR == 0.0 or dmu == 0.0 or gamma == 0.0:
+            fc = Cd + WR * mu_s
+            return lambda r: ((r - fc) / M, fc)
+
+        fmin = Cd + WR * min(mu_s, mu_c)
+
+        def root(r):
+            lo, hi = 0.0, max((r - fmin) / M, 0.0)
+            u = hi
+            for _ in range(200):
+                e = math.exp(-gamma * u)
+                g = M * u + Cd + WR * (mu_c + dmu * e) - r
+                if g > 0.0:
+                    hi = u
+                elif g < 0.0:
+                    lo = u
+                else:
+                    break
+                dg = M - WR * dmu * gamma * e
+                un = u - g / dg if dg > 0.0 else 0.5 * (lo + hi)
+                if not (lo <= un <= hi):
+                    un = 0.5 * (lo + hi)  # safeguard: bisect when Newton leaves the bracket
+                if un == u or hi - lo <= 2e-16 * max(abs(hi), 1e-300):
+                    u = un
+                    break
+                u = un
+            return u, f(u)
+
+        return root
+
+    # ------------------------------------------------------------------ step
+    def step(self, n=1):
+        for _ in range(n):
+            self._step()
+
+    def _step(self):
+        p = self.p
+        dt, N = self.dt, self.N
+        a, b, w = self.a, self.b, self.w
+        wc = p["side_friction.transition_speed"]
+        zeta = self.zeta
+        new_a = np.empty_like(a)
+        new_b = np.empty_like(b)
+        stuck = np.zeros(N + 1, dtype=bool)
+
+        # ---- interior nodes 1..N-1, vectorised -------------------------------------------------
+        if N >= 2:
+            alpha_in = a[:-1]          # a[j-1], j = 1..N-1
+            beta_in = b[1:]            # b[j]
+            R = alpha_in - beta_in
+            M = self._Mi
+            Cs, Cd = self._Csi, self._Cdi
+            wprev = w[1:-1]
+            may_stick = np.abs(R) <= Cs
+            s_prev = np.sign(wprev)
+            u_keep = (s_prev * R - Cd) / M          # root when continuing in the previous direction
+            stuck_i = may_stick & ((wprev == 0.0) | (s_prev * R <= Cd) | (u_keep <= wc))
+            s_brk = np.sign(R)
+            u_brk = (np.abs(R) - Cd) / M            # break-away / sliding root
+            s = np.where(may_stick, s_prev, s_brk)
+            u = np.where(may_stick, u_keep, u_brk)
+            om = np.where(stuck_i, 0.0, s * u)
+            self._q_interior = np.where(stuck_i, R, s * Cd)
+            new_a[1:] = beta_in + 2.0 * self._zr * om
+            new_b[:-1] = alpha_in - 2.0 * self._zl * om
+            stuck[1:-1] = stuck_i
+            w_int = om
+        else:
+            w_int = np.empty(0)
+
+        # ---- top node 0 --------------------------------------------------------------------------
+        mode = p["topdrive.mode"]
+        beta_top = b[0]
+        z0 = zeta[0]
+        d0 = self.node_damping[0]
+        Cs0, Cd0 = self.node_static[0], self.node_dynamic[0]
+        w_top_old = w[0]
+        cmd = self.inputs["topdrive.speed_command"]
+        if mode == 1:
+            om0 = cmd
+            Q0 = Cd0 * _sgn(cmd)
+            st0 = (om0 == 0.0)
+            top_torque = beta_top + z0 * om0 + Q0 + d0 * om0
+        else:
+            if mode == 0:
+                I = p["topdrive.inertia"]
+                tm = self.inputs["topdrive.motor_torque"]
+                if I > 0.0:
+                    M = I / dt + z0 / 2.0 + d0
+                    R = I * w_top_old / dt + tm - 0.5 * (beta_top + self.top_wave)
+                else:
+                    M = z0 + d0
+                    R = tm - beta_top
+            else:
+                ca = p["topdrive.coupling_damping"]
+                M = z0 + d0 + ca
+                R = ca * cmd - beta_top
+            om0, Q0, st0 = self._set_valued(M, R, Cs0, Cd0, w_top_old, wc, self._linear_root(M, Cd0))
+            if mode == 0:
+                top_torque = beta_top + z0 * om0 + Q0 + d0 * om0
+            else:
+                top_torque = p["topdrive.coupling_damping"] * (cmd - om0)
+        new_a[0] = beta_top + 2.0 * z0 * om0
+        top_wave = beta_top + z0 * om0
+        stuck[0] = st0
+
+        # ---- bit node N -----------------------------------------------------------------------
+        alpha_bit = a[N - 1]
+        zN = zeta[N - 1]
+        dN = self.node_damping[N]
+        IB = p["bit.inertia"]
+        model = p["bit.model"]
+        cb = p["bit.viscous_damping"] if model == 1 else 0.0
+        w_bit_old = w[N]
+        if IB > 0.0:
+            M = IB / dt + zN / 2.0 + dN + cb
+            R = IB * w_bit_old / dt + 0.5 * (alpha_bit + self.bit_wave)
+        else:
+            M = zN + dN + cb
+            R = alpha_bit
+        CsN, CdN = self.node_static[N], self.node_dynamic[N]
+        if model == 1:
+            WR = self.inputs["bit.weight_on_bit"] * p["bit.radius"]
+            mu_s = p["bit.static_friction_coefficient"]
+            mu_c = p["bit.coulomb_friction_coefficient"]
+            cap_bit = WR * mu_s
+            root = self._bit_root(M, CdN, WR, mu_s, mu_c, p["bit.friction_decay"])
+        else:
+            WR = mu_s = mu_c = 0.0
+            cap_bit = 0.0
+            root = self._linear_root(M, CdN)
+        Cs_tot = CsN + cap_bit
+        f0 = CdN + cap_bit  # f(0+): μ_b(0) = μ_s
+        omN, QN, stN = self._set_valued(M, R, Cs_tot, f0, w_bit_old, wc, root)
+        if stN:
+            # Stuck: the reaction is shared in proportion to the static capacities.
+            Q_bit = QN * cap_bit / Cs_tot if Cs_tot > 0.0 else 0.0
+        elif model == 1:
+            u = abs(omN)
+            Q_bit = _sgn(omN) * WR * (mu_c + (mu_s - mu_c) * math.exp(-p["bit.friction_decay"] * u))
+        else:
+            Q_bit = 0.0
+        Q_side_bit = QN - Q_bit
+        bit_torque = cb * omN + Q_bit
+        new_b[N - 1] = alpha_bit - 2.0 * zN * omN
+        bit_wave = alpha_bit - zN * omN
+        stuck[N] = stN
+
+        # ---- commit ---------------------------------------------------------------------------
+        new_w = np.empty(N + 1)
+        new_w[0] = om0
+        new_w[1:-1] = w_int
+        new_w[N] = omN
+        self.top_angle += dt * (w_top_old + om0) / 2.0
+        self.bit_angle += dt * (w_bit_old + omN) / 2.0
+        self.a, self.b, self.w = new_a, new_b, new_w
+        self.top_wave, self.bit_wave = top_wave, bit_wave
+        self.n += 1
+        self._stuck = stuck
+        self._out = dict(top_torque=top_torque, bit_torque=bit_torque,
+                         side=float(Q0 + self._q_interior.sum() + Q_side_bit), bit_stuck=stN)
+
+    # --------------------------------------------------------------- outputs
+    def energy(self):
+        p = self.p
+        e = float(np.sum(self.dt * (self.a ** 2 + self.b ** 2) / (4.0 * self.zeta)))
+        return (e + 0.5 * p["topdrive.inertia"] * self.w[0] ** 2
+                + 0.5 * p["bit.inertia"] * self.w[self.N] ** 2)
+
+    def outputs(self):
+        o = self._out
+        return {
+            "topdrive.speed": float(self.w[0]),
+            "topdrive.torque": float(o["top_torque"]),
+            "bit.speed": float(self.w[self.N]),
+            "bit.torque": float(o["bit_torque"]),
+            "topdrive.angle": self.top_angle,
+            "bit.angle": self.bit_angle,
+            "string.twist": self.top_angle - self.bit_angle,
+            "side_friction.torque": o["side"],
+            "string.stuck_fraction": float(np.mean(self._stuck)),
+            "bit.stuck": 1.0 if o["bit_stuck"] else 0.0,
+            "string.energy": self.energy(),
+        }
+
+    def run(self, n_steps, inputs=None, names=OUTPUT_NAMES):
+        """Step n_steps times; return {name: array of n_steps} of the outputs after every step.
+
+        inputs maps an input name to a constant or to a callable step_index -> value, evaluated
+        before each step (the value is held during that step).
+        """
+        inputs = inputs or {}
+        rec = {k: np.empty(n_steps) for k in names}
+        for i in range(n_steps):
+            for k, v in inputs.items():
+                self.set_input(k, v(i) if callable(v) else v)
+            self._step()
+            o = self.outputs()
+            for k in names:
+                rec[k][i] = o[k]
+        rec["time"] = self.t0 + self.dt * np.arange(1, n_steps + 1)
+        return rec
+
+
+def simulate(parameters, n_steps, inputs=None, sections=None, side_friction_profile=None):
+    """Convenience wrapper: outputs per step of a fresh Reference."""
+    return Reference(parameters, sections, side_friction_profile).run(n_steps, inputs)

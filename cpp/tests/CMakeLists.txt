@@ -1,0 +1,13 @@
+add_executable(core_tests main.cpp test_waves.cpp test_friction.cpp test_contract.cpp)
+target_link_libraries(core_tests PRIVATE drillstring_core)
+set(_core_cases
+  travel_time_is_exact_to_one_step reflection_and_transmission_at_impedance_jump
+  lossless_pulse_keeps_shape_and_energy_over_100_round_trips lumped_inertias_reflect_without_numerical_loss
+  closed_form_node_law_matches_general_solver stuck_node_has_exactly_zero_speed
+  torque_below_breakaway_stops_the_string_exactly torque_above_breakaway_turns_the_bit
+  variable_table_names_are_unique_and_accessible invalid_parameters_name_the_parameter
+  serialised_state_restores_bit_for_bit time_is_start_plus_steps_times_dt
+  transfer_matrix_matches_closed_form_for_one_section)
+foreach(case IN LISTS _core_cases)
+  add_test(NAME core.${case} COMMAND core_tests ${case})
+endforeach()

@@ -1,0 +1,92 @@
+// Side friction as a set-valued inclusion: exact stick, break-away, and the closed-form node law.
+#include <algorithm>
+#include <cmath>
+
+#include "drillstring/friction.hpp"
+#include "drillstring/simulator.hpp"
+#include "harness.hpp"
+#include "test_helpers.hpp"
+
+using namespace drillstring;
+
+namespace {
+Parameters inclined() {
+    Parameters p = testing_support::lossless(1500.0, 10.0);
+    p.topdrive_mode = static_cast<int>(TopDriveMode::MotorTorque);
+    p.topdrive_inertia = 1000.0;
+    p.well_inclination = 0.5;
+    p.side_friction_static_coefficient = 0.3;
+    p.side_friction_dynamic_coefficient = 0.2;
+    return p;
+}
+}  // namespace
+
+TEST(closed_form_node_law_matches_general_solver) {
+    auto f = [](double, double& slope) { slope = 0.0; return 3.0; };
+    const double M = 7.0, cs = 5.0, cd = 3.0;
+    for (double R : {-20.0, -5.0, -4.0, -3.0, -1.0, 0.0, 1.0, 3.0, 4.9, 5.0, 5.1, 20.0})
+        for (double prev : {-1.0, 0.0, 1e-3, 2.0})
+            for (double wc : {0.0, 0.05}) {
+                const NodeSolution g = solve_node(M, R, cs, cd, cd, f, prev, wc);
+                CHECK_NEAR(coulomb_node_speed(R, 1.0 / M, cs, cd, prev, wc), g.omega, 1e-14);
+            }
+}
+
+TEST(stuck_node_has_exactly_zero_speed) {
+    // Stuck within the capacity, whatever the previous state.
+    CHECK(coulomb_node_speed(4.0, 0.1, 5.0, 3.0, 0.0, 0.0) == 0.0);
+    // Sliding on at speed (4 − 3)/10 = 0.1 in the same direction...
+    CHECK_NEAR(coulomb_node_speed(4.0, 0.1, 5.0, 3.0, 1.0, 0.0), 0.1, 1e-15);
+    // ...but sticks when that speed is inside the stick band.
+    CHECK(coulomb_node_speed(4.0, 0.1, 5.0, 3.0, 1.0, 0.2) == 0.0);
+    // Reversal within the capacity: sticks.
+    CHECK(coulomb_node_speed(-4.0, 0.1, 5.0, 3.0, 1.0, 0.0) == 0.0);
+    // Above the capacity: slides in the direction of R against the dynamic torque.
+    CHECK_NEAR(coulomb_node_speed(-6.0, 0.1, 5.0, 3.0, 1.0, 0.0), -0.3, 1e-15);
+}
+
+TEST(torque_below_breakaway_stops_the_string_exactly) {
+    // A motor torque the dynamic friction can hold: after the transient every node is stuck with ω = 0
+    // exactly (no creep) and the bit never moves.
+    Parameters p = inclined();
+    Simulator sim(p);
+    const double dynamic_total = [&] {
+        double s = 0.0;
+        for (double x : sim.grid().node_dynamic) s += x;
+        return s;
+    }();
+    Inputs in;
+    in.motor_torque = 0.5 * dynamic_total;
+    sim.set_inputs(in);
+    bool bit_moved = false;
+    for (int k = 0; k < 40000; ++k) {
+        sim.step();
+        bit_moved |= sim.outputs().bit_speed != 0.0;
+    }
+    CHECK(!bit_moved);
+    const double angle = sim.outputs().topdrive_angle;
+    CHECK(angle > 0.0);  // the upper string did twist
+    sim.step(20000);
+    CHECK(sim.outputs().string_stuck_fraction == 1.0);
+    CHECK(sim.outputs().topdrive_angle == angle);
+    // Segments between stuck nodes keep a lossless two-step ringing; over two steps the reactions balance
+    // the motor torque exactly.
+    const double q0 = sim.outputs().side_friction_torque;
+    sim.step();
+    const double q1 = sim.outputs().side_friction_torque;
+    CHECK_NEAR(0.5 * (q0 + q1), in.motor_torque, 1e-9 * in.motor_torque);
+}
+
+TEST(torque_above_breakaway_turns_the_bit) {
+    Parameters p = inclined();
+    Simulator sim(p);
+    Inputs in;
+    in.motor_torque = 1.2 * sim.grid().total_static_capacity();
+    sim.set_inputs(in);
+    bool bit_moved = false;
+    for (int k = 0; k < 40000 && !bit_moved; ++k) {
+        sim.step();
+        bit_moved = sim.outputs().bit_speed > 0.0;
+    }
+    CHECK(bit_moved);
+}

@@ -1,0 +1,115 @@
+"""String geometry: the ``Section`` dataclass, ``sections_of`` and ``natural_frequencies``.
+
+A string is a list of sections, top first. Without an explicit list the core builds it from the
+``pipe.*`` and ``bha.*`` parameters (pipe on top of a BHA; ``bha.length = 0`` gives a uniform string).
+An explicit list overrides those geometry parameters; a section without its own ``density`` or
+``shear_modulus`` takes ``material.density`` / ``material.shear_modulus``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Dict, Iterable, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+from .table import check_number, check_parameters
+
+SECTION_KEYS = ("name", "length", "outer_diameter", "inner_diameter", "density", "shear_modulus")
+# Keys sections_of() adds; they are derived, so they are dropped when a section is fed back in.
+DERIVED_SECTION_KEYS = ("polar_moment", "wave_speed", "impedance", "travel_time", "first_segment", "cells",
+                        "cell_length", "grid_travel_time")
+
+
+@dataclass
+class Section:
+    """One section of the string [SI units]; ``None`` density/modulus means "from material.*"."""
+
+    name: str
+    length: float  # m
+    outer_diameter: float  # m
+    inner_diameter: float  # m
+    density: Optional[float] = None  # kg/m³
+    shear_modulus: Optional[float] = None  # Pa
+
+    @property
+    def polar_moment(self) -> float:
+        """J = π/32·(OD⁴ − ID⁴) [m⁴]."""
+        return math.pi / 32.0 * (self.outer_diameter ** 4 - self.inner_diameter ** 4)
+
+    def to_dict(self) -> Dict[str, Union[str, float]]:
+        """The dict the core and the case files use (``None`` fields left out)."""
+        d: Dict[str, Union[str, float]] = {"name": self.name, "length": self.length,
+                                           "outer_diameter": self.outer_diameter,
+                                           "inner_diameter": self.inner_diameter}
+        if self.density is not None:
+            d["density"] = self.density
+        if self.shear_modulus is not None:
+            d["shear_modulus"] = self.shear_modulus
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict, where: str = "section") -> "Section":
+        """Build from a dict; unknown keys are errors (derived keys of ``sections_of`` are ignored)."""
+        if not isinstance(d, dict):
+            raise ValueError(f"{where}: must be a table/dict, got {type(d).__name__}")
+        unknown = [k for k in d if k not in SECTION_KEYS and k not in DERIVED_SECTION_KEYS]
+        if unknown:
+            raise ValueError(f"{where}: unknown key {unknown[0]!r} (allowed: {', '.join(SECTION_KEYS)})")
+        for key in ("length", "outer_diameter", "inner_diameter"):
+            if key not in d:
+                raise ValueError(f"{where}: missing {key!r}")
+        name = d.get("name", where)
+        if not isinstance(name, str):
+            raise ValueError(f"{where}.name: must be a string, got {name!r}")
+        num = {k: check_number(f"{where}.{k}", d[k]) for k in SECTION_KEYS[1:] if d.get(k) is not None}
+        return cls(name=name, **num)
+
+
+SectionLike = Union[Section, dict]
+
+
+def section_dicts(sections: Optional[Iterable[SectionLike]]) -> Optional[List[dict]]:
+    """Sections (dataclasses or dicts) as the plain dicts the core takes; ``None`` stays ``None``."""
+    if sections is None:
+        return None
+    if isinstance(sections, (dict, str, bytes)):
+        raise ValueError("sections: must be a list of sections (top first), not a single "
+                         f"{type(sections).__name__}")
+    out = []
+    for i, s in enumerate(sections):
+        sec = s if isinstance(s, Section) else Section.from_dict(s, where=f"sections[{i}]")
+        out.append(sec.to_dict())
+    if not out:
+        raise ValueError("sections: must not be empty when given")
+    return out
+
+
+def sections_of(parameters: Optional[dict] = None, sections: Optional[Sequence[SectionLike]] = None) -> List[dict]:
+    """The sections a parameter set describes, top first, as the solver will use them.
+
+    Each dict has the geometry (``name, length, outer_diameter, inner_diameter, density,
+    shear_modulus``) and what follows from it: ``polar_moment`` J [m⁴], ``wave_speed`` c = √(G/ρ)
+    [m/s], ``impedance`` ζ = J·√(Gρ) [N·m·s/rad] and ``travel_time`` L/c [s]. Zero-length sections
+    (e.g. ``bha.length = 0``) are left out, as the solver drops them.
+    """
+    return list(_core.sections_of(check_parameters(parameters), section_dicts(sections)))
+
+
+def natural_frequencies(sections: Optional[Sequence[SectionLike]] = None, top: str = "clamped",
+                        top_inertia: float = 0.0, bit_inertia: float = 0.0, count: int = 5, *,
+                        parameters: Optional[dict] = None) -> np.ndarray:
+    """The lowest ``count`` natural frequencies [rad/s] of the undamped torsional string.
+
+    ``sections`` (top first) defaults to the string described by ``parameters`` (table defaults if
+    both are omitted). ``top`` is the top boundary: ``"clamped"`` (a stiff speed-controlled drive),
+    ``"free"``, or ``"inertia"`` (a free top-drive inertia ``top_inertia`` [kg·m²]). ``bit_inertia``
+    [kg·m²] is a lumped inertia at the bit end (0 = free end). Computed by transfer matrices in the
+    core; for one section with a clamped top it solves kL·tan(kL) = ρJL/I_B. Divide by 2π for Hz.
+    """
+    resolved = sections_of(parameters, sections)
+    geometry = [{k: s[k] for k in SECTION_KEYS} for s in resolved]
+    return np.asarray(_core.natural_frequencies(geometry, top=top, top_inertia=float(top_inertia),
+                                                bit_inertia=float(bit_inertia), count=int(count)))
