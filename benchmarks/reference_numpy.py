@@ -313,6 +313,9 @@ class Reference:
             new_b[:-1] = alpha_in - 2.0 * self._zl * om
             stuck[1:-1] = stuck_i
             w_int = om
+            # Kept (by reference, no copy) for diagnosing a disagreement: how close each interior
+            # node was to its stick/slip thresholds in the last step.
+            self.last_interior = dict(R=R, Cs=Cs, Cd=Cd, M=M, wprev=wprev, u_keep=u_keep)
         else:
             w_int = np.empty(0)
 
@@ -344,6 +347,7 @@ class Reference:
                 M = z0 + d0 + ca
                 R = ca * cmd - beta_top
             om0, Q0, st0 = self._set_valued(M, R, Cs0, Cd0, w_top_old, wc, self._linear_root(M, Cd0))
+            self.last_top = dict(M=M, R=R, Cs=Cs0, f0=Cd0, wprev=w_top_old)
             if mode == 0:
                 top_torque = beta_top + z0 * om0 + Q0 + d0 * om0
             else:
@@ -380,6 +384,7 @@ class Reference:
         Cs_tot = CsN + cap_bit
         f0 = CdN + cap_bit  # f(0+): μ_b(0) = μ_s
         omN, QN, stN = self._set_valued(M, R, Cs_tot, f0, w_bit_old, wc, root)
+        self.last_bit = dict(M=M, R=R, Cs=Cs_tot, f0=f0, wprev=w_bit_old, omega=omN)
         if stN:
             # Stuck: the reaction is shared in proportion to the static capacities.
             Q_bit = QN * cap_bit / Cs_tot if Cs_tot > 0.0 else 0.0
@@ -412,8 +417,12 @@ class Reference:
     def energy(self):
         p = self.p
         e = float(np.sum(self.dt * (self.a ** 2 + self.b ** 2) / (4.0 * self.zeta)))
-        return (e + 0.5 * p["topdrive.inertia"] * self.w[0] ** 2
-                + 0.5 * p["bit.inertia"] * self.w[self.N] ** 2)
+        # The top-drive inertia is part of the model only in topdrive.mode 0 (the variable table
+        # documents it as "I_TD (mode 0)"; modes 1 and 2 have no top inertia in the node equation),
+        # so its kinetic energy is counted only there.  docs/numerics.md writes the I_TD term
+        # without that qualification.
+        top = 0.5 * p["topdrive.inertia"] * self.w[0] ** 2 if p["topdrive.mode"] == 0 else 0.0
+        return e + top + 0.5 * p["bit.inertia"] * self.w[self.N] ** 2
 
     def outputs(self):
         o = self._out

@@ -16,6 +16,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(drillstring_core PRIVATE -Wall -Wextra -Wpedantic)
   # -O3 for the vectorised interior loop; no -march: the default build runs on any x86-64.
   target_compile_options(drillstring_core PRIVATE $<$<CONFIG:Release>:-O3>)
+  # Lets GCC turn the friction law's comparisons into vector selects (results unchanged: we never rely
+  # on floating-point traps).
+  set_source_files_properties(src/wave.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 endif()
 
 if(DRILLSTRING_BUILD_TESTS)

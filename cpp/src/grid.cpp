@@ -106,6 +106,12 @@ Grid build_grid(const Parameters& p) {
             g.node_viscous[node] += visc;
         }
     }
+    for (SectionSpan& span : g.sections) {
+        span.uniform_friction = true;
+        for (std::size_t j = span.first_segment + 2; j < span.first_segment + span.cells; ++j)
+            span.uniform_friction &= g.node_static[j] == g.node_static[j - 1] &&
+                                     g.node_dynamic[j] == g.node_dynamic[j - 1];
+    }
     return g;
 }
 

@@ -28,21 +28,26 @@ TEST(closed_form_node_law_matches_general_solver) {
         for (double prev : {-1.0, 0.0, 1e-3, 2.0})
             for (double wc : {0.0, 0.05}) {
                 const NodeSolution g = solve_node(M, R, cs, cd, cd, f, prev, wc);
-                CHECK_NEAR(coulomb_node_speed(R, 1.0 / M, cs, cd, prev, wc), g.omega, 1e-14);
+                CHECK_NEAR(coulomb_node_speed(R, 1.0 / M, cs, cd, sliding_on_threshold(cs, cd, 1.0 / M, wc), prev), g.omega,
+                           1e-14);
             }
 }
 
 TEST(stuck_node_has_exactly_zero_speed) {
     // Stuck within the capacity, whatever the previous state.
-    CHECK(coulomb_node_speed(4.0, 0.1, 5.0, 3.0, 0.0, 0.0) == 0.0);
+    // M = 10, C_s = 5, C_d = 3.
+    auto speed = [](double R, double prev, double wc) {
+        return coulomb_node_speed(R, 0.1, 5.0, 3.0, sliding_on_threshold(5.0, 3.0, 0.1, wc), prev);
+    };
+    CHECK(speed(4.0, 0.0, 0.0) == 0.0);
     // Sliding on at speed (4 − 3)/10 = 0.1 in the same direction...
-    CHECK_NEAR(coulomb_node_speed(4.0, 0.1, 5.0, 3.0, 1.0, 0.0), 0.1, 1e-15);
+    CHECK_NEAR(speed(4.0, 1.0, 0.0), 0.1, 1e-15);
     // ...but sticks when that speed is inside the stick band.
-    CHECK(coulomb_node_speed(4.0, 0.1, 5.0, 3.0, 1.0, 0.2) == 0.0);
+    CHECK(speed(4.0, 1.0, 0.2) == 0.0);
     // Reversal within the capacity: sticks.
-    CHECK(coulomb_node_speed(-4.0, 0.1, 5.0, 3.0, 1.0, 0.0) == 0.0);
+    CHECK(speed(-4.0, 1.0, 0.0) == 0.0);
     // Above the capacity: slides in the direction of R against the dynamic torque.
-    CHECK_NEAR(coulomb_node_speed(-6.0, 0.1, 5.0, 3.0, 1.0, 0.0), -0.3, 1e-15);
+    CHECK_NEAR(speed(-6.0, 1.0, 0.0), -0.3, 1e-15);
 }
 
 TEST(torque_below_breakaway_stops_the_string_exactly) {

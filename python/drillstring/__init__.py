@@ -1,1 +1,35 @@
-from . import _core  # noqa: F401
+"""drillstring: drill-string torsional dynamics with an exact wave solver in C++.
+
+Quick start::
+
+    import drillstring as ds
+    res = ds.simulate({"topdrive.mode": 1}, t_end=30.0, output_interval=0.01,
+                      inputs={"topdrive.speed_command": 10.0})
+    res["bit.speed"], res.time, res.summary()
+
+Names (``drillstring.variables()``) are the public contract shared with the CLI and the FMU; every
+value is SI (rad/s, N·m, m, kg, s); RPM only in plots and summaries (``drillstring.metrics.rpm``).
+"""
+
+from . import _core  # noqa: F401  (the compiled extension; imported first so failures are clear)
+from . import metrics
+from .case import Case, CaseError, load_case
+from .geometry import Section, natural_frequencies, sections_of
+from .result import Profiles, Result
+from .simulation import simulate
+from .simulator import Simulator
+from .table import (UnknownNameError, Variable, defaults, input_names, output_names, parameter_names, units,
+                    variable, variables)
+
+try:  # one source of truth for the version: the installed package metadata (pyproject.toml)
+    from importlib.metadata import PackageNotFoundError, version as _version
+
+    __version__ = _version("drillstring")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree without installing
+    __version__ = "0+unknown"
+
+__all__ = [
+    "Case", "CaseError", "Profiles", "Result", "Section", "Simulator", "UnknownNameError", "Variable",
+    "defaults", "input_names", "load_case", "metrics", "natural_frequencies", "output_names",
+    "parameter_names", "sections_of", "simulate", "units", "variable", "variables",
+]

@@ -7,6 +7,7 @@
 // direction exceeds the stick band ω_c; when it would fall below ω_c (or reverse) and |R| ≤ C_s, it sticks.
 // When |R| > C_s the node slides in the direction of R. See docs/numerics.md.
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 namespace drillstring {
@@ -57,17 +58,19 @@ NodeSolution solve_node(double M, double R, double c_s, double f0, double f_min,
     return {s * u, s * f_and_slope(u, slope)};
 }
 
-// The same law for a constant sliding torque c_d (side friction only), in closed form and branch-free, so
-// the interior loop vectorises. inv_m = 1/M.
-inline double coulomb_node_speed(double R, double inv_m, double c_s, double c_d, double omega_prev,
-                                 double omega_c) {
-    const double s_prev = omega_prev >= 0.0 ? 1.0 : -1.0;
-    const double s_r = R >= 0.0 ? 1.0 : -1.0;
-    const double keep = (R - s_prev * c_d) * inv_m;   // sliding on in the previous direction
-    const double slide = (R - s_r * c_d) * inv_m;     // sliding in the direction of R
-    const bool keeps_sliding = (omega_prev != 0.0) & (s_prev * keep > omega_c);
-    const bool stickable = std::abs(R) <= c_s;
-    return stickable ? (keeps_sliding ? keep : 0.0) : slide;
+// The same law for a constant sliding torque c_d (side friction only), in closed form and branch-free so
+// the interior loop vectorises. The node slides iff |R| exceeds a threshold that depends only on whether
+// R keeps the previous direction of motion:
+//   R·ω_prev > 0 (sliding on):        threshold = min(c_d + ω_c·M, c_s)  (u > ω_c, or break-away anyway)
+//   otherwise (stuck, or reversing):  threshold = c_s                     (static capacity)
+// and then ω = (R − c_d·sgn R)/M. This equals solve_node for constant f (bit-identical for ω_c = 0).
+inline double sliding_on_threshold(double c_s, double c_d, double inv_m, double omega_c) {
+    return std::min(c_d + omega_c / inv_m, c_s);
+}
+inline double coulomb_node_speed(double R, double inv_m, double c_s, double c_d, double threshold_same,
+                                 double omega_prev) {
+    const double threshold = (R * omega_prev > 0.0) ? threshold_same : c_s;
+    return std::abs(R) > threshold ? (R - std::copysign(c_d, R)) * inv_m : 0.0;
 }
 
 }  // namespace drillstring

@@ -20,6 +20,7 @@ struct SectionSpan {
     double cell_length;         // m
     double grid_travel_time;    // cells·dt, s
     double exact_travel_time;   // L/c, s
+    bool uniform_friction = false;  // C_s, C_d equal at all interior nodes of the section
 };
 
 struct Grid {

@@ -1,0 +1,329 @@
+"""Case files: a whole simulation (string, operating point, run length, outputs) in one TOML file.
+
+Layout (every table but ``[case]`` optional; unknown tables and keys are errors naming them)::
+
+    [case]
+    name = "saldivar_mondie"          # required
+    source = "where the numbers come from (citation)"
+    description = "free text"
+    t_end = 60.0                      # s, required
+    output_interval = 0.01            # s, default 0.01
+    analysis_window = [30.0, 60.0]    # s, window of the summary metrics; default the whole run
+
+    [parameters]                      # table names (drillstring variables); omitted → default
+    "topdrive.mode" = 2
+    "pipe.length" = 1172.0
+
+    [inputs]                          # a constant, or a piecewise-linear schedule
+    "topdrive.speed_command" = 10.0
+    "bit.weight_on_bit" = { times = [0.0, 10.0], values = [0.0, 97347.0] }
+
+    [[sections]]                      # optional, top first; overrides pipe.* / bha.* geometry
+    name = "pipe"
+    length = 2000.0                   # m
+    outer_diameter = 0.127            # m
+    inner_diameter = 0.10861          # m
+    density = 7850.0                  # kg/m3, optional (default material.density)
+    shear_modulus = 79.3e9            # Pa, optional (default material.shear_modulus)
+
+    [side_friction_profile]           # optional; overrides the mu*weight*sin(inclination) law
+    depth = [0.0, 2500.0]             # m, strictly increasing
+    static = [40.0, 40.0]             # N.m/m
+    dynamic = [30.0, 30.0]            # N.m/m
+
+    [output]
+    profile_times = [10.0, 20.0]      # s, speed/torque along the string at these times
+
+The ``[[sections]]`` and ``[side_friction_profile]`` tables use only flat keys, numbers, strings and
+arrays of numbers, so that the FMU can read the same files from C++. All values are SI.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List, Mapping, Optional, Tuple, Union
+
+from . import _core
+from .geometry import SECTION_KEYS, Section
+from .table import INPUT, PARAMETER, check_name, check_number, check_parameters, variable
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python < 3.11 only
+    import tomli as tomllib
+
+CASE_KEYS = ("name", "source", "description", "t_end", "output_interval", "analysis_window")
+TABLES = ("case", "parameters", "inputs", "sections", "side_friction_profile", "output")
+PROFILE_KEYS = ("depth", "static", "dynamic")
+OUTPUT_KEYS = ("profile_times",)
+
+Schedule = Dict[str, List[float]]  # {"times": [...], "values": [...]}
+InputValue = Union[float, Schedule]
+
+
+class CaseError(ValueError):
+    """A case that cannot be read or is not valid; the message names the file and the key."""
+
+
+@dataclass
+class Case:
+    """A simulation case; :func:`load_case` reads one, :meth:`save` writes one, :meth:`run` runs it."""
+
+    name: str
+    t_end: float
+    source: str = ""
+    description: str = ""
+    output_interval: float = 0.01
+    analysis_window: Optional[Tuple[float, float]] = None
+    parameters: Dict[str, float] = field(default_factory=dict)
+    inputs: Dict[str, InputValue] = field(default_factory=dict)
+    sections: Optional[List[Section]] = None
+    side_friction_profile: Optional[Dict[str, List[float]]] = None
+    profile_times: Optional[List[float]] = None
+
+    # --- checks ------------------------------------------------------------------------------------
+    def validate(self) -> "Case":
+        """Check everything the run would check, without running; returns ``self``.
+
+        Raises ``ValueError`` naming the offending key. Building the core here is cheap (it only
+        lays out the grid) and gives exactly the core's range messages.
+        """
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError("case.name: must be a non-empty string")
+        t_end = check_number("case.t_end", self.t_end)
+        if not (math.isfinite(t_end) and t_end > 0.0):
+            raise ValueError(f"case.t_end: must be finite and > 0, got {self.t_end!r}")
+        dt_out = check_number("case.output_interval", self.output_interval)
+        if not (math.isfinite(dt_out) and dt_out > 0.0):
+            raise ValueError(f"case.output_interval: must be finite and > 0, got {self.output_interval!r}")
+        if self.analysis_window is not None:
+            w = list(self.analysis_window)
+            if len(w) != 2:
+                raise ValueError("case.analysis_window: must be [start, end] in seconds")
+            a, b = (check_number("case.analysis_window", x) for x in w)
+            if not (0.0 <= a < b <= t_end + 1e-12):
+                raise ValueError(f"case.analysis_window: needs 0 <= start < end <= t_end = {t_end:g}, got {w}")
+        if self.profile_times is not None:
+            for x in self.profile_times:
+                x = check_number("output.profile_times", x)
+                if not (0.0 <= x <= t_end):
+                    raise ValueError(f"output.profile_times: {x:g} is outside [0, t_end = {t_end:g}]")
+        params = check_parameters(self.parameters)
+        sections = [s.to_dict() for s in self.sections] if self.sections is not None else None
+        core = _core.Core(params, sections, self.side_friction_profile, 0.0)
+        for name, value in self.inputs.items():
+            check_name(name, INPUT, "input")
+            if isinstance(value, Mapping):
+                times, values = value.get("times"), value.get("values")
+                if set(value) != {"times", "values"} or not isinstance(times, list) or not isinstance(values, list):
+                    raise ValueError(f"inputs.{name}: a schedule is {{ times = [...], values = [...] }}")
+                if not times or len(times) != len(values):
+                    raise ValueError(f"inputs.{name}: times and values must be non-empty and of equal length")
+                ts = [check_number(f"inputs.{name}.times", t) for t in times]
+                if any(not math.isfinite(t) for t in ts) or any(b <= a for a, b in zip(ts, ts[1:])):
+                    raise ValueError(f"inputs.{name}.times: must be finite and strictly increasing")
+                for x in values:
+                    core.set_input(name, check_number(f"inputs.{name}.values", x))
+            else:
+                core.set_input(name, check_number(f"inputs.{name}", value))
+        return self
+
+    # --- running -----------------------------------------------------------------------------------
+    def run(self, progress=False, *, t_end: Optional[float] = None):
+        """Run the case with :func:`drillstring.simulate`; returns its :class:`~drillstring.Result`."""
+        from .simulation import simulate
+
+        return simulate(self.parameters, self.t_end if t_end is None else t_end, self.output_interval,
+                        self.core_inputs(), sections=self.sections,
+                        side_friction_profile=self.side_friction_profile, profile_times=self.profile_times,
+                        progress=progress)
+
+    def core_inputs(self) -> Dict[str, object]:
+        """Inputs as ``simulate`` takes them (schedules as ``(times, values)`` pairs)."""
+        return {k: ((v["times"], v["values"]) if isinstance(v, Mapping) else v) for k, v in self.inputs.items()}
+
+    def window(self, t_end: Optional[float] = None) -> Optional[Tuple[float, float]]:
+        """The analysis window clipped to ``t_end`` (for shortened runs); ``None`` if it falls outside."""
+        if self.analysis_window is None:
+            return None
+        end = self.t_end if t_end is None else t_end
+        a, b = self.analysis_window
+        if a >= end:
+            return None
+        return (float(a), float(min(b, end)))
+
+    def with_overrides(self, overrides: Mapping[str, float]) -> "Case":
+        """A copy with parameters or inputs set to constants (what ``--set NAME=VALUE`` does)."""
+        params = dict(self.parameters)
+        inputs = dict(self.inputs)
+        for name, value in overrides.items():
+            v = variable(name)
+            if v.causality == PARAMETER:
+                params[name] = value
+            elif v.causality == INPUT:
+                inputs[name] = check_number(name, value)
+            else:
+                raise ValueError(f"{name!r} is not a parameter or an input ({v.causality}); only those can be set")
+        return dataclasses.replace(self, parameters=check_parameters(params), inputs=inputs).validate()
+
+    # --- writing -----------------------------------------------------------------------------------
+    def to_toml(self) -> str:
+        """The case as TOML text in the layout of the module docstring (``load_case`` reads it back)."""
+        lines = ["[case]", f"name = {_str(self.name)}"]
+        if self.source:
+            lines.append(f"source = {_str(self.source)}")
+        if self.description:
+            lines.append(f"description = {_str(self.description)}")
+        lines.append(f"t_end = {_num(self.t_end)}")
+        lines.append(f"output_interval = {_num(self.output_interval)}")
+        if self.analysis_window is not None:
+            lines.append(f"analysis_window = {_array(self.analysis_window)}")
+        if self.parameters:
+            lines += ["", "[parameters]"]
+            for name, value in self.parameters.items():
+                lines.append(f"{_str(name)} = {_num(value)}")
+        if self.inputs:
+            lines += ["", "[inputs]"]
+            for name, value in self.inputs.items():
+                if isinstance(value, Mapping):
+                    text = f"{{ times = {_array(value['times'])}, values = {_array(value['values'])} }}"
+                else:
+                    text = _num(value)
+                lines.append(f"{_str(name)} = {text}")
+        for s in self.sections or []:
+            lines += ["", "[[sections]]"]
+            for key, value in s.to_dict().items():
+                lines.append(f"{key} = {_str(value) if isinstance(value, str) else _num(value)}")
+        if self.side_friction_profile is not None:
+            lines += ["", "[side_friction_profile]"]
+            for key in PROFILE_KEYS:
+                lines.append(f"{key} = {_array(self.side_friction_profile[key])}")
+        if self.profile_times is not None:
+            lines += ["", "[output]", f"profile_times = {_array(self.profile_times)}"]
+        return "\n".join(lines) + "\n"
+
+    def save(self, path: Union[str, Path]) -> Path:
+        path = Path(path)
+        path.write_text(self.to_toml(), encoding="utf-8")
+        return path
+
+
+def _str(s: str) -> str:
+    # JSON string escapes are a subset of TOML basic-string escapes.
+    return json.dumps(s, ensure_ascii=False)
+
+
+def _num(x) -> str:
+    if isinstance(x, bool):
+        raise ValueError(f"not a number: {x!r}")
+    if isinstance(x, int):
+        return str(x)
+    x = float(x)
+    if math.isnan(x):
+        return "nan"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    return repr(x)  # shortest text that reads back to the same double
+
+
+def _array(xs) -> str:
+    return "[" + ", ".join(_num(x) for x in xs) + "]"
+
+
+# --- reading ---------------------------------------------------------------------------------------
+def load_case(path: Union[str, Path]) -> Case:
+    """Read and validate a case file; errors are :class:`CaseError` naming the file and key."""
+    path = Path(path)
+    try:
+        with path.open("rb") as f:
+            doc = tomllib.load(f)
+    except FileNotFoundError:
+        raise CaseError(f"{path}: no such case file") from None
+    except OSError as e:
+        raise CaseError(f"{path}: cannot read ({e.strerror or e})") from None
+    except tomllib.TOMLDecodeError as e:
+        raise CaseError(f"{path}: not valid TOML ({e})") from None
+    try:
+        return case_from_dict(doc)
+    except ValueError as e:
+        raise CaseError(f"{path}: {e}") from None
+
+
+def case_from_dict(doc: Mapping) -> Case:
+    """Build and validate a :class:`Case` from the parsed TOML document."""
+    _only(doc, TABLES, "table", "")
+    head = doc.get("case")
+    if not isinstance(head, Mapping):
+        raise ValueError("missing [case] table (with at least name and t_end)")
+    _only(head, CASE_KEYS, "key", "case.")
+    for key in ("name", "t_end"):
+        if key not in head:
+            raise ValueError(f"case.{key}: missing")
+    for key in ("name", "source", "description"):
+        if key in head and not isinstance(head[key], str):
+            raise ValueError(f"case.{key}: must be a string")
+
+    params = _table(doc, "parameters")
+    inputs = {}
+    for name, value in _table(doc, "inputs").items():
+        if isinstance(value, Mapping):
+            _only(value, ("times", "values"), "key", f"inputs.{name}.")
+            inputs[name] = {k: _numbers(value.get(k), f"inputs.{name}.{k}") for k in ("times", "values")}
+        else:
+            inputs[name] = value
+
+    sections = None
+    if "sections" in doc:
+        raw = doc["sections"]
+        if not isinstance(raw, list):
+            raise ValueError("sections: write each section as an [[sections]] table")
+        sections = []
+        for i, s in enumerate(raw):
+            _only(s, SECTION_KEYS, "key", f"sections[{i}].")
+            sections.append(Section.from_dict(s, where=f"sections[{i}]"))
+
+    friction = None
+    if "side_friction_profile" in doc:
+        raw = _table(doc, "side_friction_profile")
+        _only(raw, PROFILE_KEYS, "key", "side_friction_profile.")
+        friction = {k: _numbers(raw.get(k), f"side_friction_profile.{k}") for k in PROFILE_KEYS}
+
+    output = _table(doc, "output")
+    _only(output, OUTPUT_KEYS, "key", "output.")
+    profile_times = _numbers(output["profile_times"], "output.profile_times") if "profile_times" in output else None
+
+    window = head.get("analysis_window")
+    if window is not None:
+        window = tuple(_numbers(window, "case.analysis_window"))
+    case = Case(name=head["name"], source=head.get("source", ""), description=head.get("description", ""),
+                t_end=head["t_end"], output_interval=head.get("output_interval", 0.01), analysis_window=window,
+                parameters=dict(params), inputs=inputs, sections=sections, side_friction_profile=friction,
+                profile_times=profile_times)
+    case.parameters = check_parameters(case.parameters)
+    return case.validate()
+
+
+def _only(d, allowed, what: str, prefix: str) -> None:
+    if not isinstance(d, Mapping):
+        raise ValueError(f"{prefix.rstrip('.') or 'document'}: must be a table")
+    for key in d:
+        if key not in allowed:
+            raise ValueError(f"unknown {what} '{prefix}{key}' (allowed: {', '.join(allowed)})")
+
+
+def _table(doc: Mapping, name: str) -> Mapping:
+    t = doc.get(name, {})
+    if not isinstance(t, Mapping):
+        raise ValueError(f"{name}: must be a table [{name}]")
+    return t
+
+
+def _numbers(x, where: str) -> List[float]:
+    if not isinstance(x, list) or not x:
+        raise ValueError(f"{where}: must be a non-empty array of numbers")
+    return [check_number(where, v) for v in x]
