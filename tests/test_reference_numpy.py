@@ -88,7 +88,11 @@ def random_case(i):
         mu_s = rng.uniform(0.1, 0.45)
         p["side_friction.static_coefficient"] = mu_s
         p["side_friction.dynamic_coefficient"] = mu_s * rng.uniform(0.5, 1.0)
-        p["side_friction.transition_speed"] = float(rng.choice([0.0, rng.uniform(1e-3, 0.2)]))
+        # ω_c > 0 always: with ω_c = 0 the law is discontinuous in ω_prev at 0 exactly where it is
+        # reached structurally (when a slip front stops, R = C_d in exact arithmetic, so the node
+        # is left with ω = ±1e-16 or 0 by round-off and then either keeps sliding or sticks).  Seen
+        # in 3 of 264 exploratory cases as an O(1e-2 rad/s) divergence; not a bug of either code.
+        p["side_friction.transition_speed"] = rng.uniform(1e-3, 0.2)
         p["well.inclination"] = rng.uniform(0.1, 1.4)
         p["mud.density"] = rng.uniform(1000.0, 1800.0)
         if rng.random() < 0.3:
@@ -263,17 +267,13 @@ def test_core_agrees_with_numpy_reference(i):
                     + diagnose(p, sections, profile, schedule, step))
     assert state_err["speed"] <= RTOL * max(sc["speed"], state_mag["speed"]), (i, state_err)
     assert state_err["wave"] <= RTOL * max(state_mag["wave"], sc["torque"]), (i, state_err)
-    friction = p["well.inclination"] > 0 or profile is not None
-    if friction and p.get("side_friction.transition_speed", 0.01) > 0:
+    if p["well.inclination"] > 0 or profile is not None:
         for k in DISCRETE:
-            # With friction and ω_c > 0 a stuck node is a decision with a margin (|R| ≤ C_s with
-            # C_s > 0, u ≤ ω_c with ω_c > 0), so the stuck counts must agree exactly.  Two cases
-            # are exact ties in exact arithmetic and decided by the last bit of round-off, so they
-            # are left to the speed checks above (speeds agree to ~1e-14 there):
-            # - no friction: C_s = 0 and "stuck" means R == 0 exactly, which happens next to a
-            #   clamped top (case 13: R = 0 in one, 1e-11 of 3e3 in the other);
-            # - ω_c = 0: where a slip front stops, the incoming waves give R = C_d exactly, i.e.
-            #   u = (R - C_d)/M = ±1e-16 against the threshold 0 (case 32, nodes 77–82).
+            # With friction (and ω_c > 0) a stuck node is a decision with a margin (|R| ≤ C_s with
+            # C_s > 0, u ≤ ω_c), so the stuck counts must agree exactly.  Without friction C_s = 0
+            # and "stuck" means R == 0 exactly, which happens (next to a clamped top) and is
+            # decided by the last bit of round-off (case 13: R = 0 in one code, 1e-11 of 3e3 in
+            # the other); the speeds then agree to round-off and are checked above.
             mism = np.nonzero(rc[k] != rr[k])[0]
             assert mism.size == 0, f"case {i}: {k} differs at steps {mism[:10].tolist()}"
 

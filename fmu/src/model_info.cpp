@@ -1,0 +1,82 @@
+#include "model_info.hpp"
+
+#include <cstdio>
+#include <cstring>
+
+#include "drillstring/variables.hpp"
+
+namespace drillstring::fmu {
+namespace {
+
+const ExtraVariable kExtras[] = {
+    {"case.file", kCaseFileValueReference, ExtraType::String, "parameter", "fixed", "",
+     "TOML case file whose [[sections]] (and [side_friction_profile]) override the geometry, read at "
+     "initialisation; a relative path is resolved against the FMU's resources folder; empty = none"},
+};
+
+const LogCategoryInfo kCategories[kLogCategoryCount] = {
+    {"logEvents", "Life cycle: instantiation, initialisation (built grid, case file), termination, reset"},
+    {"logStatusWarning", "Calls that return Warning, with the reason"},
+    {"logStatusError", "Calls that return Error, with the reason (logged even when loggingOn is false, "
+                       "unless switched off with SetDebugLogging)"},
+    {"logCalls", "Every FMI call with its arguments (verbose)"},
+};
+
+// FNV-1a, 64 bit, over NUL-terminated fields.
+struct Fnv {
+    std::uint64_t h;
+    void add(const char* s) {
+        const std::size_t n = std::strlen(s) + 1;
+        for (std::size_t i = 0; i < n; ++i) {
+            h ^= static_cast<unsigned char>(s[i]);
+            h *= 1099511628211ull;
+        }
+    }
+};
+
+}  // namespace
+
+const ExtraVariable* extra_variables() { return kExtras; }
+std::size_t extra_variable_count() { return sizeof(kExtras) / sizeof(kExtras[0]); }
+const ExtraVariable* find_extra_variable(std::uint32_t vr) {
+    for (const ExtraVariable& e : kExtras)
+        if (e.value_reference == vr) return &e;
+    return nullptr;
+}
+
+std::string instantiation_token() {
+    Fnv a{14695981039346656037ull}, b{0x6a09e667f3bcc908ull};
+    const std::string core = drillstring::instantiation_token();
+    for (Fnv* f : {&a, &b}) {
+        f->add("drillstring-fmu");
+        f->add(kModelIdentifier);
+        f->add(core.c_str());
+        for (const ExtraVariable& e : kExtras) {
+            char vr[16];
+            std::snprintf(vr, sizeof vr, "%u", static_cast<unsigned>(e.value_reference));
+            f->add(e.name);
+            f->add(vr);
+            f->add("String");
+            f->add(e.causality);
+            f->add(e.variability);
+            f->add(e.start);
+        }
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "{%08llx-%04llx-%04llx-%04llx-%012llx}",
+                  static_cast<unsigned long long>(a.h >> 32), static_cast<unsigned long long>((a.h >> 16) & 0xffff),
+                  static_cast<unsigned long long>(a.h & 0xffff), static_cast<unsigned long long>(b.h >> 48),
+                  static_cast<unsigned long long>(b.h & 0xffffffffffffull));
+    return buf;
+}
+
+const LogCategoryInfo& log_category(int index) { return kCategories[index]; }
+
+int find_log_category(const char* name) {
+    if (!name) return -1;
+    for (int i = 0; i < kLogCategoryCount; ++i)
+        if (std::strcmp(kCategories[i].name, name) == 0) return i;
+    return -1;
+}
+
+}  // namespace drillstring::fmu

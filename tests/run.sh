@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The whole test suite on a fresh machine: makes .venv, installs the package with its test extras (the
+# C++ extension and FMUs are built by pip), builds and runs the C++ unit tests (ctest), then pytest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+  "$PY" -m venv .venv
+fi
+.venv/bin/python -m pip install --quiet --upgrade pip
+.venv/bin/python -m pip install --quiet ".[test]"
+export PATH="$PWD/.venv/bin:$PATH"  # cmake, ninja and python of the venv
+
+# C++ unit tests: Eigen from the system or the eigency wheel in .venv (see cmake/FindEigenHeaders.cmake).
+cmake -S . -B build/ctest -G Ninja -DDRILLSTRING_BUILD_TESTS=ON -DDRILLSTRING_BUILD_PYTHON=OFF \
+      -DPython3_EXECUTABLE="$PWD/.venv/bin/python" > build/ctest.configure.log 2>&1 \
+  || { cat build/ctest.configure.log; exit 1; }
+cmake --build build/ctest --parallel 2
+ctest --test-dir build/ctest --output-on-failure
+
+.venv/bin/python -m pytest -q "$@"
