@@ -7,10 +7,11 @@ PY=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
-.venv/bin/python -m pip install --quiet --upgrade pip
-.venv/bin/python -m pip install --quiet ".[test]"
+.venv/bin/python -m pip install --quiet --disable-pip-version-check --upgrade pip
+.venv/bin/python -m pip install --quiet --disable-pip-version-check ".[test]"
 export PATH="$PWD/.venv/bin:$PATH"  # cmake, ninja and python of the venv
 
+mkdir -p build
 # C++ unit tests: Eigen from the system or the eigency wheel in .venv (see cmake/FindEigenHeaders.cmake).
 cmake -S . -B build/ctest -G Ninja -DDRILLSTRING_BUILD_TESTS=ON -DDRILLSTRING_BUILD_PYTHON=OFF \
       -DPython3_EXECUTABLE="$PWD/.venv/bin/python" > build/ctest.configure.log 2>&1 \

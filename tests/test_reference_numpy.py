@@ -113,17 +113,10 @@ def random_case(i):
         p["bit.friction_decay"] = rng.uniform(0.05, 3.0)
     w_max = rng.uniform(1e4, 1e5) if bit_model == 1 else 0.0
 
+    # No restriction on γ is needed for a unique bit root: M·u + f(u) − r is convex for a
+    # velocity-weakening law (μ_s ≥ μ_c) and increasing otherwise, and negative at u = 0+ whenever
+    # it is solved, so it has exactly one root even when it is not monotone.
     ref = rn.Reference(p, sections, profile)
-    if bit_model == 1:
-        # Keep M·u + f(u) strictly increasing so the bit equation has one root: with several roots
-        # "the" solution is not defined by the document and two correct solvers may pick different
-        # ones (reported separately; not what this test is about).
-        zb = ref.zeta[-1]
-        m_min = (p["bit.inertia"] / ref.dt + zb / 2) if p["bit.inertia"] > 0 else zb
-        slope = w_max * p["bit.radius"] * (mu_sb - p["bit.coulomb_friction_coefficient"])
-        if slope * p["bit.friction_decay"] > 0.5 * m_min:
-            p["bit.friction_decay"] = 0.5 * m_min / slope
-            ref = rn.Reference(p, sections, profile)
 
     # Piecewise-constant inputs, scaled to the friction in play so that the string both sticks and
     # slides: motor torque around the total static capacity, speed commands of a few rad/s.

@@ -27,12 +27,12 @@ double solve_sliding_speed(double M, double r, double f_min, F&& f_and_slope) {
     for (int it = 0; it < 100; ++it) {
         double slope = 0.0;
         const double g = M * u + f_and_slope(u, slope) - r;
+        if (g == 0.0) return u;
         if (g > 0.0) hi = u; else lo = u;
         const double dg = M + slope;
         double next = (dg > 0.0) ? u - g / dg : 0.5 * (lo + hi);
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (std::abs(next - u) <= 1e-15 * std::max(1.0, std::abs(u)) || hi - lo <= 1e-15 * std::max(1.0, hi))
-            return next;
+        if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
+        if (std::abs(next - u) <= 4e-16 * std::abs(u) || hi - lo <= 4e-16 * hi) return next;
         u = next;
     }
     return u;

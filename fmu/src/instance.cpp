@@ -1,0 +1,690 @@
+#include "instance.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "case_file.hpp"
+#include "drillstring/errors.hpp"
+
+namespace drillstring::fmu {
+
+const char* to_string(Mode m) {
+    switch (m) {
+        case Mode::Instantiated: return "Instantiated";
+        case Mode::Initialization: return "Initialization Mode";
+        case Mode::Step: return "Step Mode";
+        case Mode::Terminated: return "Terminated";
+        case Mode::Error: return "Error (after a failed call)";
+    }
+    return "?";
+}
+
+namespace {
+
+std::string g17(double x) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return buf;
+}
+
+bool same_inputs(const Inputs& a, const Inputs& b) {
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Input && get_input(a, v) != get_input(b, v)) return false;
+    }
+    return true;
+}
+
+bool same_sections(const std::vector<Section>& a, const std::vector<Section>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const Section &x = a[i], &y = b[i];
+        if (x.name != y.name || x.length != y.length || x.outer_diameter != y.outer_diameter ||
+            x.inner_diameter != y.inner_diameter || x.density != y.density || x.shear_modulus != y.shear_modulus)
+            return false;
+    }
+    return true;
+}
+
+bool same_parameters(const Parameters& a, const Parameters& b) {
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Parameter && get_parameter(a, v) != get_parameter(b, v)) return false;
+    }
+    return same_sections(a.sections, b.sections) && a.side_friction_profile.depth == b.side_friction_profile.depth &&
+           a.side_friction_profile.static_torque == b.side_friction_profile.static_torque &&
+           a.side_friction_profile.dynamic_torque == b.side_friction_profile.dynamic_torque;
+}
+
+// --- little-endian bytes, independent of the host
+struct Writer {
+    std::vector<std::uint8_t> out;
+    void u8(std::uint8_t v) { out.push_back(v); }
+    void u32(std::uint32_t v) {
+        for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+    }
+    void u64(std::uint64_t v) {
+        for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+    }
+    void f64(double x) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &x, 8);
+        u64(bits);
+    }
+    void bytes(const std::uint8_t* p, std::size_t n) {
+        u64(n);
+        out.insert(out.end(), p, p + n);
+    }
+    void str(const std::string& s) { bytes(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()); }
+    void vec(const std::vector<double>& v) {
+        u64(v.size());
+        for (double x : v) f64(x);
+    }
+};
+
+struct Reader {
+    const std::uint8_t* p;
+    std::size_t left;
+    void need(std::size_t n) const {
+        if (n > left) throw StateError("the serialized FMU state is truncated");
+    }
+    std::uint8_t u8() {
+        need(1);
+        --left;
+        return *p++;
+    }
+    std::uint32_t u32() {
+        need(4);
+        std::uint32_t v = 0;
+        for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
+        p += 4;
+        left -= 4;
+        return v;
+    }
+    std::uint64_t u64() {
+        need(8);
+        std::uint64_t v = 0;
+        for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+        p += 8;
+        left -= 8;
+        return v;
+    }
+    double f64() {
+        const std::uint64_t bits = u64();
+        double x;
+        std::memcpy(&x, &bits, 8);
+        return x;
+    }
+    std::vector<std::uint8_t> bytes() {
+        const std::uint64_t n = u64();
+        need(n);
+        std::vector<std::uint8_t> v(p, p + n);
+        p += n;
+        left -= n;
+        return v;
+    }
+    std::string str() {
+        const auto b = bytes();
+        return std::string(b.begin(), b.end());
+    }
+    std::vector<double> vec() {
+        const std::uint64_t n = u64();
+        if (n > left / 8) throw StateError("the serialized FMU state is truncated");
+        std::vector<double> v(n);
+        for (auto& x : v) x = f64();
+        return v;
+    }
+};
+
+constexpr char kMagic[8] = {'D', 'S', 'F', 'M', 'U', 'S', 'T', '\0'};
+constexpr std::uint32_t kFormatVersion = 1;
+
+std::size_t parameter_count() {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < variable_count(); ++i)
+        if (variable_table()[i].causality == Causality::Parameter) ++n;
+    return n;
+}
+
+void write_parameters(Writer& w, const Parameters& p) {
+    w.u32(static_cast<std::uint32_t>(parameter_count()));
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Parameter) w.f64(get_parameter(p, v));
+    }
+    w.u64(p.sections.size());
+    for (const Section& s : p.sections) {
+        w.str(s.name);
+        for (double x : {s.length, s.outer_diameter, s.inner_diameter, s.density, s.shear_modulus}) w.f64(x);
+    }
+    w.vec(p.side_friction_profile.depth);
+    w.vec(p.side_friction_profile.static_torque);
+    w.vec(p.side_friction_profile.dynamic_torque);
+}
+
+Parameters read_parameters(Reader& r) {
+    Parameters p;
+    if (r.u32() != parameter_count()) throw StateError("the serialized FMU state has another parameter table");
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Parameter) set_parameter(p, v, r.f64());
+    }
+    const std::uint64_t n = r.u64();
+    if (n > r.left / 48) throw StateError("the serialized FMU state is truncated");
+    for (std::uint64_t i = 0; i < n; ++i) {
+        Section s;
+        s.name = r.str();
+        s.length = r.f64();
+        s.outer_diameter = r.f64();
+        s.inner_diameter = r.f64();
+        s.density = r.f64();
+        s.shear_modulus = r.f64();
+        p.sections.push_back(std::move(s));
+    }
+    p.side_friction_profile.depth = r.vec();
+    p.side_friction_profile.static_torque = r.vec();
+    p.side_friction_profile.dynamic_torque = r.vec();
+    return p;
+}
+
+}  // namespace
+
+std::string VariableRef::name() const {
+    switch (kind) {
+        case Kind::Time: return "time";
+        case Kind::Core: return core->name;
+        case Kind::Extra: return extra->name;
+    }
+    return "?";
+}
+
+// Everything needed to continue exactly where the state was taken.
+struct Instance::Snapshot {
+    Mode mode = Mode::Instantiated;
+    Parameters params;
+    std::string case_file;
+    Inputs inputs;
+    double start_time = 0.0;
+    bool stop_defined = false;
+    double stop_time = 0.0;
+    bool has_sim = false;
+    Parameters sim_params;  // the parameters the simulator was built with (case geometry applied)
+    std::uint64_t grid_key = 0;
+    State core;
+    double remainder = 0.0;
+};
+
+void Instance::free_state(Snapshot* s) { delete s; }
+void Instance::replace_state(Snapshot& dst, std::unique_ptr<Snapshot> src) { dst = std::move(*src); }
+
+Instance::Instance(int fmi_version, std::string instance_name, std::string resource_dir, bool logging_on,
+                   LogSink sink)
+    : fmi_version_(fmi_version), name_(std::move(instance_name)), resource_dir_(std::move(resource_dir)),
+      sink_(std::move(sink)) {
+    for (int i = 0; i < kLogCategoryCount; ++i) log_on_[i] = logging_on || i == kLogStatusError;
+}
+
+// --- logging -------------------------------------------------------------------------------------------
+void Instance::log(int category, Status status, const std::string& message) const {
+    if (!sink_ || !logging(category)) return;
+    try {
+        sink_(status, log_category(category).name, message);
+    } catch (...) {  // a throwing logger must not take the FMU down
+    }
+}
+
+Status Instance::set_debug_logging(bool on, std::size_t n, const char* const* categories) {
+    if (n == 0) {
+        for (bool& b : log_on_) b = on;
+        return Status::OK;
+    }
+    if (!categories) throw FmuError("categories must not be NULL when nCategories > 0");
+    Status status = Status::OK;
+    for (std::size_t i = 0; i < n; ++i) {
+        const char* c = categories[i];
+        if (c && std::strcmp(c, "logAll") == 0) {
+            for (bool& b : log_on_) b = on;
+            continue;
+        }
+        const int k = find_log_category(c);
+        if (k < 0) {
+            std::string known;
+            for (int j = 0; j < kLogCategoryCount; ++j) known += std::string(j ? ", " : "") + log_category(j).name;
+            log(kLogStatusWarning, Status::Warning,
+                std::string("SetDebugLogging: unknown log category '") + (c ? c : "(null)") +
+                    "' ignored (categories: " + known + ", logAll)");
+            status = Status::Warning;
+            continue;
+        }
+        log_on_[k] = on;
+    }
+    return status;
+}
+
+// --- life cycle ----------------------------------------------------------------------------------------
+void Instance::setup_experiment(double start_time, bool stop_defined, double stop_time) {
+    if (!std::isfinite(start_time)) throw FmuError("startTime must be finite, got " + g17(start_time));
+    if (stop_defined) {
+        if (!std::isfinite(stop_time)) throw FmuError("stopTime must be finite, got " + g17(stop_time));
+        if (stop_time < start_time)
+            throw FmuError("stopTime = " + g17(stop_time) + " is before startTime = " + g17(start_time));
+    }
+    start_time_ = start_time;
+    stop_defined_ = stop_defined;
+    stop_time_ = stop_defined ? stop_time : 0.0;
+    trial_.reset();
+}
+
+void Instance::enter_initialization() { mode_ = Mode::Initialization; }
+
+std::string Instance::resolve_case_file() const {
+    std::string path = case_file_;
+    if (path.rfind("file:", 0) == 0) {
+        throw FmuError("case.file: give a path, not a URI ('" + path + "')");
+    }
+    if (!path.empty() && path[0] == '/') return path;
+    if (resource_dir_.empty())
+        throw FmuError("case.file: the relative path '" + path +
+                       "' needs the FMU's resources location, which the importer did not give (NULL); use an "
+                       "absolute path");
+    return resource_dir_ + path;
+}
+
+Parameters Instance::effective_parameters() const {
+    Parameters p = params_;
+    if (case_file_.empty()) return p;
+    const std::string path = resolve_case_file();
+    CaseGeometry g;
+    try {
+        g = read_case_geometry(path, params_);
+    } catch (const CaseFileError& e) {
+        throw FmuError(std::string("case.file: ") + e.what());
+    }
+    if (!g.sections.empty()) p.sections = std::move(g.sections);
+    if (!g.side_friction_profile.empty()) p.side_friction_profile = std::move(g.side_friction_profile);
+    if (logging(kLogEvents)) {
+        std::ostringstream os;
+        os << "case.file '" << path << "': " << p.sections.size() << " section(s)";
+        for (const Section& s : p.sections) os << " [" << s.name << " " << s.length << " m]";
+        if (!p.side_friction_profile.empty())
+            os << ", side-friction profile of " << p.side_friction_profile.depth.size() << " points";
+        if (!g.ignored_tables.empty()) {
+            os << "; ignored (the FMU takes parameters and inputs from its variables):";
+            for (const std::string& t : g.ignored_tables) os << " [" << t << "]";
+        }
+        log(kLogEvents, Status::OK, os.str());
+    }
+    return p;
+}
+
+std::unique_ptr<Simulator> Instance::build_simulator() const {
+    auto sim = std::make_unique<Simulator>(effective_parameters(), start_time_);
+    sim->set_inputs(inputs_);
+    return sim;
+}
+
+void Instance::exit_initialization() {
+    std::unique_ptr<Simulator> sim = trial_ ? std::move(trial_) : build_simulator();
+    sim->set_inputs(inputs_);
+    sim_ = std::move(sim);
+    ahead_.reset();
+    ahead_valid_ = false;
+    remainder_ = 0.0;
+    invalidate_outputs();
+    mode_ = Mode::Step;
+    if (logging(kLogEvents)) {
+        std::ostringstream os;
+        os.precision(10);
+        os << "initialised: " << sim_->grid().segments << " cells, dt = " << sim_->dt() << " s, start time "
+           << start_time_;
+        if (stop_defined_) os << ", stop time " << stop_time_;
+        log(kLogEvents, Status::OK, os.str());
+    }
+}
+
+void Instance::do_step(double t, double h) {
+    if (!std::isfinite(t)) throw FmuError("currentCommunicationPoint must be finite, got " + g17(t));
+    if (!std::isfinite(h) || !(h > 0.0))
+        throw FmuError("communicationStepSize must be finite and > 0, got " + g17(h));
+    const double dt = sim_->dt();
+    const double now = time();
+    const double tol = 1e-6 * dt + 1e-10 * std::fabs(now);
+    if (std::fabs(t - now) > tol)
+        throw FmuError("currentCommunicationPoint = " + g17(t) + " does not match the FMU's time " + g17(now) +
+                       " (the end of the previous step)");
+    if (stop_defined_ && now + h > stop_time_ + tol)
+        throw FmuError("a step of " + g17(h) + " s from " + g17(now) + " passes the stop time " + g17(stop_time_));
+    // The inputs of this communication step are held over every internal step that ends in it, and the
+    // look-ahead (next step) is computed with them too.
+    if (!same_inputs(sim_->inputs(), inputs_)) {
+        sim_->set_inputs(inputs_);
+        ahead_valid_ = false;
+        hi_valid_ = false;
+    }
+    // Internal steps ending at or before the new communication point.
+    double r = remainder_ + h;
+    const double q = std::floor(r / dt + 1e-9);
+    if (q > 9.0e15) throw FmuError("communicationStepSize = " + g17(h) + " is too many internal steps");
+    r -= q * dt;
+    std::int64_t k = static_cast<std::int64_t>(q);
+    if (k > 0) {
+        if (ahead_valid_) {
+            // The look-ahead is exactly the next step with these inputs: take it instead of recomputing it.
+            std::swap(sim_, ahead_);
+            lo_ = hi_;
+            lo_valid_ = hi_valid_;
+            hi_valid_ = false;
+            ahead_valid_ = false;
+            --k;
+        }
+        if (k > 0) {
+            sim_->step(k);
+            lo_valid_ = false;
+            hi_valid_ = false;
+            ahead_valid_ = false;
+        }
+    }
+    remainder_ = r;
+}
+
+void Instance::terminate() { mode_ = Mode::Terminated; }
+
+void Instance::reset() {
+    mode_ = Mode::Instantiated;
+    params_ = Parameters{};
+    case_file_.clear();
+    inputs_ = Inputs{};
+    start_time_ = 0.0;
+    stop_defined_ = false;
+    stop_time_ = 0.0;
+    sim_.reset();
+    ahead_.reset();
+    ahead_valid_ = false;
+    trial_.reset();
+    remainder_ = 0.0;
+    invalidate_outputs();
+}
+
+double Instance::time() const {
+    if (!sim_) return start_time_;
+    return sim_->time() + remainder_;
+}
+
+// --- values --------------------------------------------------------------------------------------------
+VariableRef Instance::lookup(std::uint32_t vr) const {
+    if (vr == kTimeValueReference && fmi_version_ >= 3) return {VariableRef::Kind::Time, nullptr, nullptr};
+    if (const VariableInfo* v = find_variable(vr)) return {VariableRef::Kind::Core, v, nullptr};
+    if (const ExtraVariable* e = find_extra_variable(vr)) return {VariableRef::Kind::Extra, nullptr, e};
+    throw FmuError("unknown value reference " + std::to_string(vr));
+}
+
+namespace {
+std::string describe(const VariableRef& r, std::uint32_t vr) {
+    return "value reference " + std::to_string(vr) + " (" + r.name() + ")";
+}
+}  // namespace
+
+void Instance::check_parameter_settable(const std::string& name) const {
+    if (mode_ != Mode::Instantiated && mode_ != Mode::Initialization)
+        throw FmuError(name + " is a fixed parameter: it can be set only before exitInitializationMode (now in " +
+                       to_string(mode_) + ")");
+}
+
+void Instance::check_input_settable(const std::string& name) const {
+    if (mode_ != Mode::Instantiated && mode_ != Mode::Initialization && mode_ != Mode::Step)
+        throw FmuError(name + " cannot be set in " + std::string(to_string(mode_)));
+}
+
+const Simulator& Instance::output_simulator() const {
+    if (sim_) return *sim_;
+    if (mode_ == Mode::Instantiated)
+        throw FmuError("outputs are computed from initialization mode on (enterInitializationMode first)");
+    if (!trial_) trial_ = build_simulator();
+    return *trial_;
+}
+
+void Instance::invalidate_outputs() const {
+    lo_valid_ = hi_valid_ = false;
+}
+
+const Outputs& Instance::lo() const {
+    if (!lo_valid_) {
+        lo_ = sim_->outputs();
+        lo_valid_ = true;
+    }
+    return lo_;
+}
+
+const Outputs& Instance::hi() const {
+    if (!hi_valid_) {
+        if (!ahead_valid_) {
+            if (ahead_) {
+                ahead_->set_state(sim_->state());
+            } else {
+                ahead_ = std::make_unique<Simulator>(*sim_);
+            }
+            ahead_->step();
+            ahead_valid_ = true;
+        }
+        hi_ = ahead_->outputs();
+        hi_valid_ = true;
+    }
+    return hi_;
+}
+
+double Instance::output_value(const VariableInfo& v) const {
+    if (!sim_) return get_output(output_simulator().outputs(), v);
+    const double frac = remainder_ / sim_->dt();
+    const double a = get_output(lo(), v);
+    if (frac < 1e-9) return a;
+    const double b = get_output(hi(), v);
+    return a + frac * (b - a);
+}
+
+double Instance::get_float(std::uint32_t vr) const {
+    const VariableRef r = lookup(vr);
+    if (r.kind == VariableRef::Kind::Time) return time();
+    if (r.kind != VariableRef::Kind::Core || r.core->type != VarType::Real)
+        throw FmuError(describe(r, vr) + " is not a " + float_type() + " variable");
+    const VariableInfo& v = *r.core;
+    switch (v.causality) {
+        case Causality::Input: return get_input(inputs_, v);
+        case Causality::Output: return output_value(v);
+        case Causality::Parameter: return get_parameter(params_, v);
+        case Causality::CalculatedParameter:
+            if (mode_ == Mode::Instantiated)
+                throw FmuError(std::string(v.name) + " is a calculated parameter, known from initialization mode on");
+            return get_parameter(output_simulator().parameters(), v);
+    }
+    throw FmuError(describe(r, vr) + ": unknown causality");
+}
+
+std::int64_t Instance::get_integer(std::uint32_t vr) const {
+    const VariableRef r = lookup(vr);
+    if (r.kind != VariableRef::Kind::Core || r.core->type != VarType::Integer)
+        throw FmuError(describe(r, vr) + " is not an " + integer_type() + " variable");
+    const VariableInfo& v = *r.core;
+    if (v.causality == Causality::Parameter) return static_cast<std::int64_t>(get_parameter(params_, v));
+    if (v.causality == Causality::CalculatedParameter)
+        return static_cast<std::int64_t>(get_parameter(output_simulator().parameters(), v));
+    if (v.causality == Causality::Output) return static_cast<std::int64_t>(output_value(v));
+    return static_cast<std::int64_t>(get_input(inputs_, v));
+}
+
+const std::string& Instance::get_string(std::uint32_t vr) const {
+    const VariableRef r = lookup(vr);
+    if (r.kind != VariableRef::Kind::Extra || r.extra->type != ExtraType::String)
+        throw FmuError(describe(r, vr) + " is not a String variable");
+    if (r.extra->value_reference == kCaseFileValueReference) return case_file_;
+    throw FmuError(describe(r, vr) + ": no value");
+}
+
+void Instance::set_float(std::uint32_t vr, double x) {
+    const VariableRef r = lookup(vr);
+    if (r.kind == VariableRef::Kind::Time) throw FmuError("time is the independent variable: it cannot be set");
+    if (r.kind != VariableRef::Kind::Core || r.core->type != VarType::Real)
+        throw FmuError(describe(r, vr) + " is not a " + float_type() + " variable");
+    const VariableInfo& v = *r.core;
+    switch (v.causality) {
+        case Causality::Input:
+            check_input_settable(v.name);
+            set_input(inputs_, v, x);  // finite and in range, or ParameterError naming it
+            return;
+        case Causality::Parameter:
+            check_parameter_settable(v.name);
+            set_parameter(params_, v, x);  // range of this one value, or ParameterError naming it
+            parameters_changed();
+            return;
+        case Causality::Output: throw FmuError(std::string(v.name) + " is an output: it cannot be set");
+        case Causality::CalculatedParameter:
+            throw FmuError(std::string(v.name) + " is a calculated parameter: it cannot be set");
+    }
+}
+
+void Instance::set_integer(std::uint32_t vr, std::int64_t x) {
+    const VariableRef r = lookup(vr);
+    if (r.kind != VariableRef::Kind::Core || r.core->type != VarType::Integer)
+        throw FmuError(describe(r, vr) + " is not an " + integer_type() + " variable");
+    const VariableInfo& v = *r.core;
+    if (v.causality == Causality::Parameter) {
+        check_parameter_settable(v.name);
+        set_parameter(params_, v, static_cast<double>(x));
+        parameters_changed();
+        return;
+    }
+    if (v.causality == Causality::Input) {
+        check_input_settable(v.name);
+        set_input(inputs_, v, static_cast<double>(x));
+        return;
+    }
+    throw FmuError(std::string(v.name) + " is an " + to_string(v.causality) + ": it cannot be set");
+}
+
+void Instance::set_string(std::uint32_t vr, const char* value) {
+    const VariableRef r = lookup(vr);
+    if (r.kind != VariableRef::Kind::Extra || r.extra->type != ExtraType::String)
+        throw FmuError(describe(r, vr) + " is not a String variable");
+    check_parameter_settable(r.extra->name);
+    if (!value) throw FmuError(std::string(r.extra->name) + ": the value must not be NULL");
+    case_file_ = value;
+    parameters_changed();
+}
+
+// --- FMU state -----------------------------------------------------------------------------------------
+std::unique_ptr<Instance::Snapshot> Instance::get_state() const {
+    auto s = std::make_unique<Snapshot>();
+    s->mode = mode_;
+    s->params = params_;
+    s->case_file = case_file_;
+    s->inputs = inputs_;
+    s->start_time = start_time_;
+    s->stop_defined = stop_defined_;
+    s->stop_time = stop_time_;
+    s->has_sim = static_cast<bool>(sim_);
+    if (sim_) {
+        s->sim_params = sim_->parameters();
+        s->grid_key = sim_->grid_key();
+        s->core = sim_->state();
+        s->remainder = remainder_;
+    }
+    return s;
+}
+
+void Instance::set_state(const Snapshot& s) {
+    if (s.has_sim) {
+        if (!sim_ || !same_parameters(sim_->parameters(), s.sim_params)) {
+            auto sim = std::make_unique<Simulator>(s.sim_params, s.core.start_time);
+            if (sim->grid_key() != s.grid_key)
+                throw StateError("the FMU state belongs to another grid (built from other parameters)");
+            sim->set_state(s.core);
+            sim_ = std::move(sim);
+            ahead_.reset();
+        } else {
+            if (sim_->grid_key() != s.grid_key) throw StateError("the FMU state belongs to another grid");
+            sim_->set_state(s.core);
+        }
+    } else {
+        sim_.reset();
+        ahead_.reset();
+    }
+    ahead_valid_ = false;
+    trial_.reset();
+    invalidate_outputs();
+    mode_ = s.mode;
+    params_ = s.params;
+    case_file_ = s.case_file;
+    inputs_ = s.inputs;
+    start_time_ = s.start_time;
+    stop_defined_ = s.stop_defined;
+    stop_time_ = s.stop_time;
+    remainder_ = s.has_sim ? s.remainder : 0.0;
+}
+
+std::vector<std::uint8_t> Instance::serialize(const Snapshot& s) const {
+    Writer w;
+    w.out.insert(w.out.end(), kMagic, kMagic + 8);
+    w.u32(kFormatVersion);
+    w.str(instantiation_token());
+    w.u32(static_cast<std::uint32_t>(s.mode));
+    write_parameters(w, s.params);
+    w.str(s.case_file);
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Input) w.f64(get_input(s.inputs, v));
+    }
+    w.f64(s.start_time);
+    w.u8(s.stop_defined ? 1 : 0);
+    w.f64(s.stop_time);
+    w.u8(s.has_sim ? 1 : 0);
+    if (s.has_sim) {
+        write_parameters(w, s.sim_params);
+        w.u64(s.grid_key);
+        const std::vector<std::uint8_t> core = drillstring::serialize(s.core, s.grid_key);
+        w.bytes(core.data(), core.size());
+        w.f64(s.remainder);
+    }
+    return std::move(w.out);
+}
+
+std::unique_ptr<Instance::Snapshot> Instance::deserialize(const std::uint8_t* data, std::size_t size) const {
+    if (!data || size < 8 || std::memcmp(data, kMagic, 8) != 0)
+        throw StateError("not a serialized DrillString FMU state (bad magic bytes)");
+    Reader r{data + 8, size - 8};
+    const std::uint32_t version = r.u32();
+    if (version != kFormatVersion)
+        throw StateError("serialized FMU state format " + std::to_string(version) + " is not supported (expected " +
+                         std::to_string(kFormatVersion) + ")");
+    if (r.str() != instantiation_token())
+        throw StateError("the serialized FMU state comes from another build of the FMU (instantiation token differs)");
+    auto s = std::make_unique<Snapshot>();
+    const std::uint32_t mode = r.u32();
+    if (mode != static_cast<std::uint32_t>(Mode::Instantiated) && mode != static_cast<std::uint32_t>(Mode::Initialization) &&
+        mode != static_cast<std::uint32_t>(Mode::Step) && mode != static_cast<std::uint32_t>(Mode::Terminated))
+        throw StateError("the serialized FMU state has an invalid mode");
+    s->mode = static_cast<Mode>(mode);
+    s->params = read_parameters(r);
+    s->case_file = r.str();
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Input) set_input(s->inputs, v, r.f64());
+    }
+    s->start_time = r.f64();
+    s->stop_defined = r.u8() != 0;
+    s->stop_time = r.f64();
+    s->has_sim = r.u8() != 0;
+    if (s->has_sim) {
+        s->sim_params = read_parameters(r);
+        s->grid_key = r.u64();
+        const std::vector<std::uint8_t> core = r.bytes();
+        s->core = drillstring::deserialize(core.data(), core.size(), s->grid_key);
+        s->remainder = r.f64();
+        if (!std::isfinite(s->remainder)) throw StateError("the serialized FMU state has an invalid time");
+    }
+    if (r.left != 0) throw StateError("the serialized FMU state has trailing bytes");
+    return s;
+}
+
+}  // namespace drillstring::fmu

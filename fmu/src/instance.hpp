@@ -1,0 +1,148 @@
+// The FMU's model instance, independent of the FMI version: a thin adapter over drillstring::Simulator
+// with no physics in it. fmi2_functions.cpp and fmi3_functions.cpp map the C APIs onto this class;
+// they check the state machine per call, catch every exception and turn it into a logged Error.
+//
+// Time. The communication time is t0 + n·dt + r: n = the simulator's integer step count, r the
+// remainder (−1e-9·dt ≤ r < dt), so any positive communication step works without drift. A doStep takes
+// the internal steps that end at or before the new communication point (the simulator's state time is
+// the largest t0 + n·dt ≤ t), with the inputs held over the communication step.
+//
+// Outputs between internal steps. When r > 0 the outputs are interpolated linearly between step n and
+// step n + 1, as drillstring::run does for its samples. Step n + 1 is a look-ahead computed on demand from
+// the state at step n (whose inputs are those of the last doStep), so it is a pure function of the core
+// State: the FMU state (core State + r + bookkeeping) restores the outputs exactly. When the next doStep
+// is taken with the same inputs, the look-ahead becomes the real step instead of being recomputed.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "drillstring/io_types.hpp"
+#include "drillstring/parameters.hpp"
+#include "drillstring/simulator.hpp"
+#include "drillstring/state.hpp"
+#include "drillstring/variables.hpp"
+#include "model_info.hpp"
+
+namespace drillstring::fmu {
+
+// Same numbering as fmi2Status and fmi3Status.
+enum class Status : int { OK = 0, Warning = 1, Discard = 2, Error = 3, Fatal = 4 };
+
+// Instance modes; bit values so that the glue can keep a mask of the modes each function allows.
+enum class Mode : unsigned {
+    Instantiated = 1u << 0,
+    Initialization = 1u << 1,
+    Step = 1u << 2,
+    Terminated = 1u << 3,
+    Error = 1u << 4,
+};
+const char* to_string(Mode m);
+
+// A failed call: the glue logs the message under logStatusError and returns Error.
+class FmuError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+using LogSink = std::function<void(Status status, const char* category, const std::string& message)>;
+
+// What a variable's value reference designates.
+struct VariableRef {
+    enum class Kind { Time, Core, Extra } kind;
+    const VariableInfo* core = nullptr;
+    const ExtraVariable* extra = nullptr;
+    std::string name() const;
+};
+
+class Instance {
+public:
+    // `fmi_version` (2 or 3) only chooses the type names used in messages and whether vr 0 is `time`.
+    Instance(int fmi_version, std::string instance_name, std::string resource_dir, bool logging_on, LogSink sink);
+
+    const std::string& name() const { return name_; }
+    int fmi_version() const { return fmi_version_; }
+    Mode mode() const { return mode_; }
+    void set_mode(Mode m) { mode_ = m; }
+
+    // --- logging
+    bool logging(int category) const { return category >= 0 && category < kLogCategoryCount && log_on_[category]; }
+    void log(int category, Status status, const std::string& message) const;
+    // Returns Warning (and logs it) for unknown category names, which are ignored.
+    Status set_debug_logging(bool on, std::size_t n, const char* const* categories);
+
+    // --- life cycle
+    void setup_experiment(double start_time, bool stop_defined, double stop_time);
+    void enter_initialization();
+    void exit_initialization();  // builds the simulator; invalid parameters throw, naming the parameter
+    void do_step(double current_communication_point, double step_size);
+    void terminate();
+    void reset();  // back to Instantiated with default values
+
+    // --- values (throw FmuError for unknown references, wrong types, or a wrong mode for that variable)
+    VariableRef lookup(std::uint32_t value_reference) const;
+    double get_float(std::uint32_t vr) const;
+    std::int64_t get_integer(std::uint32_t vr) const;
+    const std::string& get_string(std::uint32_t vr) const;
+    void set_float(std::uint32_t vr, double value);
+    void set_integer(std::uint32_t vr, std::int64_t value);
+    void set_string(std::uint32_t vr, const char* value);
+
+    double time() const;  // current communication time
+    bool has_simulator() const { return static_cast<bool>(sim_); }
+    const Simulator* simulator() const { return sim_.get(); }
+
+    // --- FMU state
+    struct Snapshot;
+    std::unique_ptr<Snapshot> get_state() const;
+    void set_state(const Snapshot& s);
+    std::vector<std::uint8_t> serialize(const Snapshot& s) const;
+    std::unique_ptr<Snapshot> deserialize(const std::uint8_t* data, std::size_t size) const;
+    static void free_state(Snapshot* s);
+    static void replace_state(Snapshot& dst, std::unique_ptr<Snapshot> src);  // reuse a state object
+
+    // Names the FMI type of a variable kind in messages ("Real"/"Float64", ...).
+    const char* float_type() const { return fmi_version_ == 2 ? "Real" : "Float64"; }
+    const char* integer_type() const { return fmi_version_ == 2 ? "Integer" : "Int32"; }
+
+private:
+    Parameters effective_parameters() const;  // params_ + the geometry of case.file
+    std::string resolve_case_file() const;
+    std::unique_ptr<Simulator> build_simulator() const;
+    const Simulator& output_simulator() const;  // sim_ or (in initialization mode) a trial built on demand
+    double output_value(const VariableInfo& v) const;
+    const Outputs& lo() const;
+    const Outputs& hi() const;
+    void invalidate_outputs() const;
+    void check_parameter_settable(const std::string& name) const;
+    void check_input_settable(const std::string& name) const;
+    void parameters_changed() { trial_.reset(); }
+
+    int fmi_version_;
+    std::string name_;
+    std::string resource_dir_;  // native path with a trailing '/', or empty
+    LogSink sink_;
+    bool log_on_[kLogCategoryCount];
+
+    Mode mode_ = Mode::Instantiated;
+    Parameters params_;      // as set through the FMI variables
+    std::string case_file_;  // case.file
+    Inputs inputs_;          // as set; applied at the next doStep
+    double start_time_ = 0.0;
+    bool stop_defined_ = false;
+    double stop_time_ = 0.0;
+
+    std::unique_ptr<Simulator> sim_;  // from exitInitializationMode on
+    double remainder_ = 0.0;          // communication time = sim_->time() + remainder_
+    mutable std::unique_ptr<Simulator> ahead_;  // sim_ advanced by one step (look-ahead)
+    mutable bool ahead_valid_ = false;
+    mutable std::unique_ptr<Simulator> trial_;  // initialization mode: outputs before exit
+    mutable Outputs lo_, hi_;
+    mutable bool lo_valid_ = false, hi_valid_ = false;
+    mutable std::string string_value_;
+};
+
+}  // namespace drillstring::fmu
