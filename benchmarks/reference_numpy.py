@@ -415,14 +415,26 @@ class Reference:
 
     # --------------------------------------------------------------- outputs
     def energy(self):
-        p = self.p
-        e = float(np.sum(self.dt * (self.a ** 2 + self.b ** 2) / (4.0 * self.zeta)))
-        # The top-drive inertia is part of the model only in topdrive.mode 0 (the variable table
-        # documents it as "I_TD (mode 0)"; modes 1 and 2 have no top inertia in the node equation),
-        # so its kinetic energy is counted only there.  docs/numerics.md writes the I_TD term
-        # without that qualification.
-        top = 0.5 * p["topdrive.inertia"] * self.w[0] ** 2 if p["topdrive.mode"] == 0 else 0.0
-        return e + top + 0.5 * p["bit.inertia"] * self.w[self.N] ** 2
+        """string.energy of docs/numerics.md ("Energy").
+
+        Waves: Σ dt(a² + b²)/(4ζ).  A lumped inertia I stores ½·I·(ω + u·dt/(2I))² with u the torque
+        driving it through the waves (τ_m − τ_top,w for the top drive, only in topdrive.mode 0 where
+        the top drive is an inertia; τ_bit,w for the bit) — the quantity the trapezoidal rule
+        conserves, which differs from ½Iω² by O(dt).
+        """
+        p, dt = self.p, self.dt
+        e = float(np.sum(dt * (self.a ** 2 + self.b ** 2) / (4.0 * self.zeta)))
+
+        def lumped(inertia, omega, u):
+            if inertia <= 0.0:
+                return 0.0
+            v = omega + u * dt / (2.0 * inertia)
+            return 0.5 * inertia * v * v
+
+        if p["topdrive.mode"] == 0:
+            e += lumped(p["topdrive.inertia"], self.w[0],
+                        self.inputs["topdrive.motor_torque"] - self.top_wave)
+        return e + lumped(p["bit.inertia"], self.w[self.N], self.bit_wave)
 
     def outputs(self):
         o = self._out

@@ -10,7 +10,6 @@ disagreement can be told from a round-off decision.
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 
@@ -23,7 +22,7 @@ import reference_numpy as rn  # noqa: E402
 from drillstring import _core  # noqa: E402
 
 RTOL = 1e-9
-N_CASES = 36  # 3 top modes × 2 bit models × 2 friction settings × 3 inertia settings
+N_CASES = 60  # cycles through 3 top modes × 2 bit models × 2 friction × 3 inertia settings (36)
 N_STEPS = 3000
 
 # Signals checked and the group whose common scale they are measured against: comparing a torque
@@ -31,7 +30,7 @@ N_STEPS = 3000
 # of the signal" means for a quantity that crosses zero.
 CHECKED = {
     "topdrive.speed": "speed", "bit.speed": "speed",
-    "topdrive.torque": "torque", "bit.torque": "torque",
+    "topdrive.torque": "torque", "bit.torque": "torque", "side_friction.torque": "torque",
     "topdrive.angle": "angle", "bit.angle": "angle", "string.twist": "angle",
     "string.energy": "energy",
 }
@@ -93,7 +92,7 @@ def random_case(i):
         # is left with ω = ±1e-16 or 0 by round-off and then either keeps sliding or sticks).  Seen
         # in 3 of 264 exploratory cases as an O(1e-2 rad/s) divergence; not a bug of either code.
         p["side_friction.transition_speed"] = rng.uniform(1e-3, 0.2)
-        p["well.inclination"] = rng.uniform(0.1, 1.4)
+        p["well.inclination"] = rng.uniform(0.1, 2.0)
         p["mud.density"] = rng.uniform(1000.0, 1800.0)
         if rng.random() < 0.3:
             k = int(rng.integers(2, 6))
@@ -108,7 +107,9 @@ def random_case(i):
         p["bit.radius"] = rng.uniform(0.05, 0.15)
         mu_sb = rng.uniform(0.4, 0.9)
         p["bit.static_friction_coefficient"] = mu_sb
-        p["bit.coulomb_friction_coefficient"] = mu_sb * rng.uniform(0.3, 0.95)
+        # Mostly velocity weakening (μ_c < μ_s, the seed-002 law), sometimes strengthening.
+        p["bit.coulomb_friction_coefficient"] = mu_sb * (rng.uniform(0.3, 0.95) if rng.random() < 0.8
+                                                         else rng.uniform(1.0, 1.3))
         p["bit.viscous_damping"] = rng.uniform(0.0, 50.0)
         p["bit.friction_decay"] = rng.uniform(0.05, 3.0)
     w_max = rng.uniform(1e4, 1e5) if bit_model == 1 else 0.0
@@ -148,7 +149,7 @@ def run_side_by_side(p, sections, profile, schedule, n_steps=N_STEPS, ref_overri
     core = _core.Core(p, sections, profile)
     pr = dict(p, **(ref_overrides or {}))
     ref = rn.Reference(pr, sections, profile)
-    names = list(CHECKED) + list(DISCRETE) + ["side_friction.torque"]
+    names = list(CHECKED) + list(DISCRETE)
     rc = {k: np.empty(n_steps) for k in names}
     rr = {k: np.empty(n_steps) for k in names}
     # Full state (node speeds, both invariants) is compared every few steps: agreement of the
@@ -289,22 +290,24 @@ def test_cases_exercise_stick_and_slip():
 
 def test_comparison_detects_a_small_change():
     """The agreement test can fail: a 1e-6 change of one coefficient in the reference is caught."""
-    p, sections, profile, schedule = random_case(9)  # friction off, mode 0, bit model 1
+    p, sections, profile, schedule = random_case(9)  # mode 0, bit model 1, side friction
     p = dict(p, **{"damping.viscous": 0.2})
     rc, rr, *_ = run_side_by_side(p, sections, profile, schedule, n_steps=800,
                                   ref_overrides={"damping.viscous": 0.2 * (1 + 1e-6)})
     assert _first_bad(rc, rr, _scales(rc, rr, p, schedule)) is not None
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "core bug: side_friction.torque omits the side-friction share of the reaction at a stuck bit "
-    "node (included while the bit slides); remove this marker when the core is fixed"))
-def test_side_friction_torque_output():
-    """side_friction.torque = Σ side-friction reactions, incl. the side share at the bit node."""
-    p = {"topdrive.mode": 1, "well.inclination": 0.5, "bit.model": 1, "bit.inertia": 50.0}
+def test_side_friction_torque_with_stuck_bit():
+    """side_friction.torque includes the side share of the reaction at a stuck bit node.
+
+    A targeted case for a bug found with this test (the share was dropped while the bit was
+    stuck and counted while it slid); the random cases check the same output more broadly.
+    """
+    p = {"topdrive.mode": 1, "well.inclination": 0.5, "bit.model": 1, "bit.inertia": 50.0,
+         "side_friction.transition_speed": 0.01}
     schedule = [(0, {"topdrive.speed_command": 5.0, "bit.weight_on_bit": 2e4})]
     rc, rr, *_ = run_side_by_side(p, None, None, schedule, n_steps=1500)
-    assert np.max(rr["bit.stuck"]) == 1.0  # the case does stick the bit
+    assert np.mean(rr["bit.stuck"]) > 0.2  # the case does stick the bit for a while
     scale = np.max(np.abs(rr["side_friction.torque"]))
     np.testing.assert_allclose(rc["side_friction.torque"], rr["side_friction.torque"], rtol=0,
                                atol=RTOL * scale)
