@@ -134,11 +134,11 @@ class Case:
         return self
 
     # --- running -----------------------------------------------------------------------------------
-    def run(self, progress=False, *, t_end: Optional[float] = None):
-        """Run the case with :func:`drillstring.simulate`; returns its :class:`~drillstring.Result`."""
+    def run(self, progress=False):
+        """Run the case with :func:`drillstring.simulate` (``progress`` as there); returns its Result."""
         from .simulation import simulate
 
-        return simulate(self.parameters, self.t_end if t_end is None else t_end, self.output_interval,
+        return simulate(self.parameters, self.t_end, self.output_interval,
                         self.core_inputs(), sections=self.sections,
                         side_friction_profile=self.side_friction_profile, profile_times=self.profile_times,
                         progress=progress)

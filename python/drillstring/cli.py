@@ -12,10 +12,11 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import sys
 import time
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import List, Optional
 
 EXIT_USAGE = 2
 
@@ -31,7 +32,8 @@ Run a case file and get its time series, an overview figure and a summary:
 List the variables (inputs, outputs, parameters) with units, defaults and ranges:
     drillstring variables
 
-Every value is SI (rad/s, N.m, m, kg, s); figures show RPM and kN.m.
+Every value is SI (rad/s, N.m, m, kg, s); figures show RPM and kN.m. Case files: docs/cases.md.
+Each COMMAND explains its options with `drillstring COMMAND --help`.
 """
 
 
@@ -104,13 +106,13 @@ def run_simulate(args) -> int:
     except OSError as e:
         raise UserError(f"cannot create output directory {out}: {e.strerror or e}") from None
 
-    bar = ProgressBar(case.t_end, force=bool(args.progress)) if args.progress is not False else None
+    # --progress forces the bar, --no-progress hides it, neither: on a terminal only.
+    bar = ProgressBar(case.t_end, enabled=args.progress)
     start = time.perf_counter()
     try:
-        result = case.run(progress=bar if bar is not None else False)
+        result = case.run(progress=bar)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     wall = time.perf_counter() - start
 
     window = case.window()
@@ -221,6 +223,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         return EXIT_USAGE
     try:
         code = args.func(args)
+    except BrokenPipeError:
+        # stdout closed early (e.g. piped into `head`): the results are written; stay quiet.
+        sys.stdout = open(os.devnull, "w")
+        return 1
     except (UserError, ValueError, OSError) as e:
         # ValueError covers CaseError, UnknownNameError and the core's parameter errors, which all name
         # what is wrong; OSError covers unwritable outputs.

@@ -17,13 +17,15 @@ class ProgressBar:
     """Callable ``bar(fraction) -> True``; pass it as ``progress=`` to ``simulate``."""
 
     def __init__(self, t_end: Optional[float] = None, *, stream: Optional[IO[str]] = None, force: bool = False,
-                 label: str = "simulating", width: int = 30, delay: float = 0.5):
+                 enabled: Optional[bool] = None, label: str = "simulating", width: int = 30, delay: float = 0.5):
+        """``enabled=None`` draws on a terminal only (``force=True`` everywhere); ``enabled=False`` never
+        draws but still returns True, so passing the bar keeps a long run interruptible by Ctrl-C."""
         self.stream = stream if stream is not None else sys.stderr
         self.t_end = t_end
         self.label = label
         self.width = width
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
-        self.enabled = force or self.tty
+        self.enabled = (force or self.tty) if enabled is None else bool(enabled)
         self.delay = 0.0 if force else delay
         self.start = time.perf_counter()
         self._last_draw = -1.0

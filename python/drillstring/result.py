@@ -45,7 +45,8 @@ class Result:
     table order); ``units`` (name → unit); ``dt`` (the solver's internal time step, s); ``parameters``
     (every parameter value the run used, defaults included); ``grid`` (the core's grid description:
     cells per section, depths, ...); ``profiles`` (a :class:`Profiles` or ``None``); ``wall_time``
-    (seconds the run took). A result read back from CSV has only the time series (``dt`` etc. None).
+    (seconds the run took); ``sections`` and ``side_friction_profile`` (what the run was given, or None).
+    A result read back from CSV has only the time series (``dt`` etc. None).
     """
 
     def __init__(self, time: Sequence[float], data: Dict[str, Sequence[float]], *, dt: Optional[float] = None,

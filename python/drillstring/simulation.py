@@ -39,7 +39,10 @@ def input_schedules(inputs: Optional[Mapping[str, InputValue]]) -> Dict[str, obj
         if isinstance(value, (tuple, list)):
             if len(value) != 2:
                 raise ValueError(f"{name}: give a constant or a pair (times, values)")
-            times, values = (np.asarray(v, dtype=float) for v in value)
+            try:
+                times, values = (np.asarray(v, dtype=float) for v in value)
+            except (TypeError, ValueError):
+                raise ValueError(f"{name}: times and values must be sequences of numbers") from None
             if times.ndim != 1 or values.ndim != 1 or times.size != values.size or times.size == 0:
                 raise ValueError(f"{name}: times and values must be 1-D, non-empty and of the same length")
             out[name] = (times, values)
@@ -55,14 +58,24 @@ def side_friction_dict(profile: Optional[Mapping[str, Sequence[float]]]) -> Opti
     if not isinstance(profile, Mapping):
         raise ValueError("side_friction_profile: must be a dict with 'depth', 'static' and 'dynamic'")
     # The core checks the keys, lengths and monotonicity and names what is wrong.
-    return {k: [float(x) for x in np.atleast_1d(np.asarray(v, dtype=float))] for k, v in profile.items()}
+    out = {}
+    for key, values in profile.items():
+        try:
+            out[key] = [float(x) for x in np.atleast_1d(np.asarray(values, dtype=float))]
+        except (TypeError, ValueError):
+            raise ValueError(f"side_friction_profile.{key}: must be a sequence of numbers") from None
+    return out
 
 
-def progress_callback(progress: Progress, t_end: float) -> Tuple[Optional[Callable[[float], bool]], Optional[ProgressBar]]:
+def progress_callback(progress: Progress, t_end: float) -> Tuple[Callable[[float], bool], Optional[ProgressBar]]:
     """``False``/``None``: silent; ``True``: a bar on stderr; a callable gets the completed fraction
-    (returning ``False`` from it stops the run early)."""
+    (returning ``False`` from it stops the run early).
+
+    A callback is passed to the core even when silent: the interpreter only handles Ctrl-C while it runs
+    Python code, so these ~100 calls per run are what keeps a long run interruptible.
+    """
     if progress is None or progress is False:
-        return None, None
+        return (lambda f: True), None
     if progress is True:
         bar = ProgressBar(t_end, force=True)
         return bar, bar
