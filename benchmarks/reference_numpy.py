@@ -35,6 +35,9 @@ OUTPUT_NAMES = (
 INTEGER_PARAMETERS = ("topdrive.mode", "bit.model")
 
 
+SLIDE_ON_MARGIN = 1e-9  # docs/numerics.md: sliding on needs s·R above f(0+) by more than round-off
+
+
 def default_table():
     """(parameter defaults, input defaults) from the compiled variable table."""
     from drillstring import _core  # imported lazily: the reference itself needs only numpy
@@ -217,24 +220,37 @@ class Reference:
                 return 0.0, R, True
             s = _sgn(wprev)
             r = s * R
-            if r <= f0:
+            if r <= f0 * (1.0 + SLIDE_ON_MARGIN):  # no sliding root beyond round-off: sticks
                 return 0.0, R, True
             u, fu = root(r)
-            if u <= wc:
-                return 0.0, R, True
             return s * u, s * fu, False
         s = _sgn(R)
         u, fu = root(abs(R))
         return s * u, s * fu, False
 
     @staticmethod
-    def _linear_root(M, f):
+    def _side_root(M, Cs, Cd, wc):
+        """Root of M·u + f(u) = r for the side-friction law f(u) = Cd + (Cs − Cd)·max(0, 1 − u/wc)
+        (piecewise linear: solved branch by branch; works on numpy arrays too)."""
         def root(r):
-            return (r - f) / M, f
+            # The same floating-point expressions as the closed form of the spec, so that unstable
+            # (velocity-weakening) cases do not amplify round-off differences between the codes.
+            high = (r - Cd) * (1.0 / M)
+            if wc <= 0.0:
+                return high, Cd + 0.0 * high
+            denom = M * wc - (Cs - Cd)
+            inv_band = np.where(denom > 0.0, wc / np.where(denom > 0.0, denom, 1.0), 0.0)
+            band = (r - Cs) * inv_band
+            in_band = (r <= Cd + M * wc)
+            u = np.where(in_band, band, high)
+            fu = Cd + (Cs - Cd) * np.maximum(0.0, 1.0 - u / wc)
+            if np.ndim(u) == 0:
+                return float(u), float(fu)
+            return u, fu
         return root
 
     @staticmethod
-    def _bit_root(M, Cd, WR, mu_s, mu_c, gamma):
+    def _bit_root(M, Cs, Cd, wc, WR, mu_s, mu_c, gamma):
         """Root of M·u + Cd + WR·(μc + (μs−μc)·exp(−γu)) = r, u > 0, by safeguarded Newton.
 
         Bracket [0, (r − f_min)/M] with f_min the infimum of f over u > 0.  The iteration is run to
@@ -243,12 +259,13 @@ class Reference:
         """
         dmu = mu_s - mu_c
 
-        def f(u):
-            return Cd + WR * (mu_c + dmu * math.exp(-gamma * u))
+        def side(u):  # side friction of the bit node's half-cell and its slope
+            if wc > 0.0 and u < wc:
+                return Cd + (Cs - Cd) * (1.0 - u / wc), -(Cs - Cd) / wc
+            return Cd, 0.0
 
-        if WR == 0.0 or dmu == 0.0 or gamma == 0.0:
-            fc = Cd + WR * mu_s
-            return lambda r: ((r - fc) / M, fc)
+        def f(u):
+            return side(u)[0] + WR * (mu_c + dmu * math.exp(-gamma * u))
 
         fmin = Cd + WR * min(mu_s, mu_c)
 
@@ -257,14 +274,15 @@ class Reference:
             u = hi
             for _ in range(200):
                 e = math.exp(-gamma * u)
-                g = M * u + Cd + WR * (mu_c + dmu * e) - r
+                side_u, side_slope = side(u)
+                g = M * u + side_u + WR * (mu_c + dmu * e) - r
                 if g > 0.0:
                     hi = u
                 elif g < 0.0:
                     lo = u
                 else:
                     break
-                dg = M - WR * dmu * gamma * e
+                dg = M + side_slope - WR * dmu * gamma * e
                 un = u - g / dg if dg > 0.0 else 0.5 * (lo + hi)
                 if not (lo <= un <= hi):
                     un = 0.5 * (lo + hi)  # safeguard: bisect when Newton leaves the bracket
@@ -300,15 +318,14 @@ class Reference:
             Cs, Cd = self._Csi, self._Cdi
             wprev = w[1:-1]
             may_stick = np.abs(R) <= Cs
-            s_prev = np.sign(wprev)
-            u_keep = (s_prev * R - Cd) / M          # root when continuing in the previous direction
-            stuck_i = may_stick & ((wprev == 0.0) | (s_prev * R <= Cd) | (u_keep <= wc))
-            s_brk = np.sign(R)
-            u_brk = (np.abs(R) - Cd) / M            # break-away / sliding root
-            s = np.where(may_stick, s_prev, s_brk)
-            u = np.where(may_stick, u_keep, u_brk)
+            f0 = Cs if wc > 0.0 else Cd                 # f(0+) of the side-friction law
+            s = np.where(may_stick, np.sign(wprev), np.sign(R))
+            r = s * R
+            stuck_i = may_stick & ((wprev == 0.0) | (r <= f0 * (1.0 + SLIDE_ON_MARGIN)))
+            u, fu = self._side_root(M, Cs, Cd, wc)(np.where(stuck_i, np.abs(R) + Cs + 1.0, r))
+            u_keep = u
             om = np.where(stuck_i, 0.0, s * u)
-            self._q_interior = np.where(stuck_i, R, s * Cd)
+            self._q_interior = np.where(stuck_i, R, s * fu)
             new_a[1:] = beta_in + 2.0 * self._zr * om
             new_b[:-1] = alpha_in - 2.0 * self._zl * om
             stuck[1:-1] = stuck_i
@@ -346,7 +363,8 @@ class Reference:
                 ca = p["topdrive.coupling_damping"]
                 M = z0 + d0 + ca
                 R = ca * cmd - beta_top
-            om0, Q0, st0 = self._set_valued(M, R, Cs0, Cd0, w_top_old, wc, self._linear_root(M, Cd0))
+            f00 = Cs0 if wc > 0.0 else Cd0
+            om0, Q0, st0 = self._set_valued(M, R, Cs0, f00, w_top_old, wc, self._side_root(M, Cs0, Cd0, wc))
             self.last_top = dict(M=M, R=R, Cs=Cs0, f0=Cd0, wprev=w_top_old)
             if mode == 0:
                 top_torque = beta_top + z0 * om0 + Q0 + d0 * om0
@@ -376,13 +394,13 @@ class Reference:
             mu_s = p["bit.static_friction_coefficient"]
             mu_c = p["bit.coulomb_friction_coefficient"]
             cap_bit = WR * mu_s
-            root = self._bit_root(M, CdN, WR, mu_s, mu_c, p["bit.friction_decay"])
+            root = self._bit_root(M, CsN, CdN, wc, WR, mu_s, mu_c, p["bit.friction_decay"])
         else:
             WR = mu_s = mu_c = 0.0
             cap_bit = 0.0
-            root = self._linear_root(M, CdN)
+            root = self._side_root(M, CsN, CdN, wc)
         Cs_tot = CsN + cap_bit
-        f0 = CdN + cap_bit  # f(0+): μ_b(0) = μ_s
+        f0 = (CsN if wc > 0.0 else CdN) + cap_bit  # f(0+): side law at rest, μ_b(0) = μ_s
         omN, QN, stN = self._set_valued(M, R, Cs_tot, f0, w_bit_old, wc, root)
         self.last_bit = dict(M=M, R=R, Cs=Cs_tot, f0=f0, wprev=w_bit_old, omega=omN)
         if stN:

@@ -16,6 +16,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(drillstring_core PRIVATE -Wall -Wextra -Wpedantic)
   # -O3 for the vectorised interior loop; no -march: the default build runs on any x86-64.
   target_compile_options(drillstring_core PRIVATE $<$<CONFIG:Release>:-O3>)
+  # No fused multiply-adds: the vector paths chosen at run time (AVX-512, AVX2, SSE2) then give the same
+  # bits, so results do not depend on the machine.
+  target_compile_options(drillstring_core PRIVATE -ffp-contract=off)
   # Lets GCC turn the friction law's comparisons into vector selects (results unchanged: we never rely
   # on floating-point traps).
   set_source_files_properties(src/wave.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -5,13 +5,12 @@
 namespace drillstring {
 namespace {
 
-// Side friction only, constant sliding torque c_d.
+// Side friction only (an end node's half-cell): the closed-form law of friction.hpp.
 NodeSolution side_friction_node(double M, double R, double c_s, double c_d, double omega_prev, double omega_c) {
-    auto f = [c_d](double, double& slope) {
-        slope = 0.0;
-        return c_d;
-    };
-    return solve_node(M, R, c_s, c_d, c_d, f, omega_prev, omega_c);
+    const double omega = coulomb_node_speed(R, c_s, c_d, coulomb_constants(c_s, c_d, M, omega_c), omega_prev);
+    if (omega == 0.0) return {0.0, R};
+    double slope = 0.0;
+    return {omega, sign_of(omega) * side_sliding_torque(std::abs(omega), c_s, c_d, omega_c, slope)};
 }
 
 }  // namespace
@@ -68,10 +67,17 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
     const double M = I > 0.0 ? I / g.dt + 0.5 * z + d + c_b : z + d + c_b;
     const double R = I > 0.0 ? I * omega_prev / g.dt + 0.5 * (alpha_in + wave_torque_prev) : alpha_in;
     const double c_s_bit = law.static_capacity(in);
-    auto f = [&](double u, double& slope) { return c_d_side + law.sliding_torque(u, in, slope); };
-    const NodeSolution s = solve_node(M, R, c_s_side + c_s_bit, c_d_side + law.sliding_at_zero(in),
-                                      c_d_side + law.sliding_floor(in), f, omega_prev,
-                                      p.side_friction_transition_speed);
+    const double omega_c = p.side_friction_transition_speed;
+    auto f = [&](double u, double& slope) {
+        double side_slope = 0.0;
+        const double side = side_sliding_torque(u, c_s_side, c_d_side, omega_c, side_slope);
+        const double bit = law.sliding_torque(u, in, slope);
+        slope += side_slope;
+        return side + bit;
+    };
+    const double f0 = (omega_c > 0.0 ? c_s_side : c_d_side) + law.sliding_at_zero(in);
+    const NodeSolution s = solve_node(M, R, c_s_side + c_s_bit, f0, c_d_side + law.sliding_floor(in), f, omega_prev,
+                                      std::abs(omega_prev));
     double q_bit;
     if (s.omega == 0.0) {
         const double cap = c_s_side + c_s_bit;  // share the reaction by static capacity

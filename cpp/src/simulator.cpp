@@ -16,8 +16,7 @@ Simulator::Simulator(Parameters p, double start_time)
 }
 
 Simulator::Simulator(const Simulator& o)
-    : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_),
-      next_down_(o.next_down_.size()), next_up_(o.next_up_.size()) {}
+    : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_), waves_(o.waves_) {}
 
 Simulator& Simulator::operator=(const Simulator& o) {
     if (this != &o) {
@@ -35,15 +34,13 @@ void Simulator::reset(double start_time) {
     state_ = State{};
     state_.start_time = start_time;
     state_.inputs = held;
-    state_.down.resize(n);
-    state_.up.resize(n);
+    std::vector<double> down(n), up(n);
     for (std::size_t j = 0; j < n; ++j) {  // rigid rotation, zero torque: α = ζΩ0, β = −ζΩ0
-        state_.down[j] = grid_.seg_impedance[j] * w0;
-        state_.up[j] = -grid_.seg_impedance[j] * w0;
+        down[j] = grid_.seg_impedance[j] * w0;
+        up[j] = -grid_.seg_impedance[j] * w0;
     }
+    waves_.assign(down, up);
     state_.speed.assign(grid_.nodes(), w0);
-    next_down_.assign(n, 0.0);
-    next_up_.assign(n, 0.0);
 }
 
 void Simulator::set_inputs(const Inputs& in) {
@@ -55,16 +52,17 @@ void Simulator::step() {
     const std::size_t n = grid_.segments;
     State& s = state_;
     const double w_top_old = s.speed.front(), w_bit_old = s.speed.back();
-
+    double* A = waves_.step_window_down();
+    double* B = waves_.step_window_up();
+    // Boundaries read the invariants arriving at them (B[0] at the top, A[N] at the bit); interior nodes
+    // 1..N−1 never touch those slots, nor the ones the boundaries write (A[0], B[N]).
+    const EndNodeResult top = solve_top(params_, grid_, s.inputs, B[0], w_top_old, s.top_wave_torque);
+    const EndNodeResult bit = solve_bit(params_, grid_, *bit_law_, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
     // Interior: transport + node solve with side friction (wave.hpp).
-    update_interior(grid_, {s.down.data(), s.up.data(), next_down_.data(), next_up_.data(), s.speed.data()},
-                    params_.side_friction_transition_speed);
-    // Boundaries read the invariants arriving at them at this step.
-    const EndNodeResult top = solve_top(params_, grid_, s.inputs, s.up.front(), w_top_old, s.top_wave_torque);
-    const EndNodeResult bit =
-        solve_bit(params_, grid_, *bit_law_, s.inputs, s.down.back(), w_bit_old, s.bit_wave_torque);
-    next_down_.front() = top.outgoing;
-    next_up_[n - 1] = bit.outgoing;
+    update_interior(grid_, A, B, s.speed.data(), params_.side_friction_transition_speed);
+    A[0] = top.outgoing;
+    B[n] = bit.outgoing;
+    waves_.finish_step();
     s.speed.front() = top.omega;
     s.speed.back() = bit.omega;
     s.top_wave_torque = top.wave_torque;
@@ -75,8 +73,6 @@ void Simulator::step() {
     s.bit_torque = bit.torque;
     s.top_angle += 0.5 * grid_.dt * (w_top_old + top.omega);
     s.bit_angle += 0.5 * grid_.dt * (w_bit_old + bit.omega);
-    s.down.swap(next_down_);
-    s.up.swap(next_up_);
     ++s.step;
 }
 
@@ -111,13 +107,13 @@ Outputs Simulator::outputs() const {
     std::size_t stuck = (s.speed.front() == 0.0) + (s.speed.back() == 0.0);
     for (std::size_t j = 1; j < n; ++j) {
         const double w = s.speed[j];
-        const double above = s.up[j - 1] + grid_.seg_impedance[j - 1] * w;
-        const double below = s.down[j] - grid_.seg_impedance[j] * w;
+        const double above = waves_.up(j - 1) + grid_.seg_impedance[j - 1] * w;
+        const double below = waves_.down(j) - grid_.seg_impedance[j] * w;
         friction += above - below - grid_.node_viscous[j] * w;
         stuck += (w == 0.0);
     }
     for (std::size_t j = 0; j < n; ++j)
-        energy += (s.down[j] * s.down[j] + s.up[j] * s.up[j]) / (4.0 * grid_.seg_impedance[j]);
+        energy += (waves_.down(j) * waves_.down(j) + waves_.up(j) * waves_.up(j)) / (4.0 * grid_.seg_impedance[j]);
     energy *= grid_.dt;
     // A lumped inertia under the trapezoidal rule stores ½·I·(ω + u·dt/(2I))², u the torque driving it
     // through the waves: the energy its discretisation conserves exactly (its wave-digital form).
@@ -141,8 +137,8 @@ Profile Simulator::profile() const {
     p.depth = grid_.node_depth;
     p.speed = state_.speed;
     p.torque.resize(n + 1);
-    for (std::size_t j = 0; j < n; ++j) p.torque[j] = state_.down[j] - grid_.seg_impedance[j] * state_.speed[j];
-    p.torque[n] = state_.up[n - 1] + grid_.seg_impedance[n - 1] * state_.speed[n];
+    for (std::size_t j = 0; j < n; ++j) p.torque[j] = waves_.down(j) - grid_.seg_impedance[j] * state_.speed[j];
+    p.torque[n] = waves_.up(n - 1) + grid_.seg_impedance[n - 1] * state_.speed[n];
     p.torque[0] = state_.top_torque;
     return p;
 }
@@ -153,14 +149,27 @@ std::uint64_t Simulator::grid_key() const {
     return bits ^ (static_cast<std::uint64_t>(grid_.segments) * 0x9e3779b97f4a7c15ull);
 }
 
+State Simulator::state() const {
+    State s = state_;
+    s.down = waves_.down_vector();
+    s.up = waves_.up_vector();
+    return s;
+}
+
 void Simulator::set_state(const State& s) {
     if (s.down.size() != grid_.segments || s.up.size() != grid_.segments || s.speed.size() != grid_.nodes())
         throw StateError("state belongs to a grid of another size");
     validate(s.inputs);
+    for (const auto* v : {&s.down, &s.up, &s.speed})
+        for (double x : *v)
+            if (!std::isfinite(x)) throw StateError("state holds a non-finite value");
     state_ = s;
+    waves_.assign(s.down, s.up);
+    state_.down.clear();
+    state_.up.clear();
 }
 
-std::vector<std::uint8_t> Simulator::serialize_state() const { return serialize(state_, grid_key()); }
+std::vector<std::uint8_t> Simulator::serialize_state() const { return serialize(state(), grid_key()); }
 
 void Simulator::deserialize_state(const std::uint8_t* data, std::size_t size) {
     set_state(deserialize(data, size, grid_key()));

@@ -1,10 +1,14 @@
 #include "drillstring/wave.hpp"
 
+#include <algorithm>
+#include <cstring>
+
 #include "drillstring/friction.hpp"
 
-// The uniform-section loop is the hot path. It is branch-free (friction.hpp) so the compiler vectorises
-// it; on x86-64 with GNU ifunc support it is also compiled for AVX2 and chosen at run time, so the
-// default build runs on any x86-64.
+// The uniform-section loops are the hot path. They are branch-free (friction.hpp) so the compiler
+// vectorises them; on x86-64 with GNU ifunc support they are also compiled for AVX2 and AVX-512 and the
+// best is chosen at run time, so the default build runs on any x86-64. Results are identical on every
+// path: the core is compiled with -ffp-contract=off (no fused multiply-adds on some paths only).
 #if defined(__GNUC__) && defined(__x86_64__) && defined(__ELF__) && !defined(__clang__) && \
     !defined(DRILLSTRING_NO_DISPATCH)
 #define DS_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
@@ -13,69 +17,104 @@
 #endif
 
 namespace drillstring {
+
+void WaveStore::assign(const std::vector<double>& down, const std::vector<double>& up) {
+    n_ = down.size();
+    slack_ = std::max<std::size_t>(64, n_);
+    a_.assign(n_ + slack_ + 1, 0.0);
+    b_.assign(n_ + slack_ + 1, 0.0);
+    ao_ = slack_;  // α windows move towards the front: room in front
+    bo_ = 0;       // β windows move towards the back: room behind
+    std::copy(down.begin(), down.end(), a_.begin() + static_cast<std::ptrdiff_t>(ao_));
+    std::copy(up.begin(), up.end(), b_.begin() + static_cast<std::ptrdiff_t>(bo_));
+}
+
+std::vector<double> WaveStore::down_vector() const {
+    return {a_.begin() + static_cast<std::ptrdiff_t>(ao_), a_.begin() + static_cast<std::ptrdiff_t>(ao_ + n_)};
+}
+std::vector<double> WaveStore::up_vector() const {
+    return {b_.begin() + static_cast<std::ptrdiff_t>(bo_), b_.begin() + static_cast<std::ptrdiff_t>(bo_ + n_)};
+}
+
+double* WaveStore::step_window_down() {
+    if (ao_ == 0) {  // out of room in front: move the window back to the end of the buffer
+        std::memmove(a_.data() + slack_, a_.data(), n_ * sizeof(double));
+        ao_ = slack_;
+    }
+    return a_.data() + ao_ - 1;
+}
+double* WaveStore::step_window_up() {
+    if (bo_ + n_ + 1 > b_.size()) {  // out of room behind: move the window to the start
+        std::memmove(b_.data(), b_.data() + bo_, n_ * sizeof(double));
+        bo_ = 0;
+    }
+    return b_.data() + bo_;
+}
+void WaveStore::finish_step() {
+    --ao_;
+    ++bo_;
+}
+
 namespace {
 
-// Nodes j in [j0, j1) with impedance z on both sides; 1/M and ω_c shared.
-DS_CLONES void uniform_nodes(const double* __restrict a_in, const double* __restrict b_in, double* __restrict a_out,
-                             double* __restrict b_out, double* __restrict w, const double* __restrict cs,
-                             const double* __restrict cd, double z, double inv_m, double omega_c, std::size_t j0,
-                             std::size_t j1) {
+// Nodes j in [j0, j1) with impedance z on both sides and per-node side friction.
+DS_CLONES void uniform_nodes(double* __restrict A, double* __restrict B, double* __restrict w,
+                             const double* __restrict cs, const double* __restrict cd, double z, double M,
+                             double omega_c, std::size_t j0, std::size_t j1) {
     const double two_z = 2.0 * z;
     for (std::size_t j = j0; j < j1; ++j) {
-        const double alpha = a_in[j - 1], beta = b_in[j];
-        const double same = sliding_on_threshold(cs[j], cd[j], inv_m, omega_c);
-        const double omega = coulomb_node_speed(alpha - beta, inv_m, cs[j], cd[j], same, w[j]);
+        const double alpha = A[j], beta = B[j];
+        const CoulombConstants k = coulomb_constants(cs[j], cd[j], M, omega_c);
+        const double omega = coulomb_node_speed(alpha - beta, cs[j], cd[j], k, w[j]);
         w[j] = omega;
-        a_out[j] = beta + two_z * omega;
-        b_out[j - 1] = alpha - two_z * omega;
+        A[j] = beta + two_z * omega;
+        B[j] = alpha - two_z * omega;
     }
 }
 
-// The same with side friction uniform along the section (a constant inclination): two fewer memory
-// streams per node.
-DS_CLONES void uniform_nodes_const_friction(const double* __restrict a_in, const double* __restrict b_in,
-                                            double* __restrict a_out, double* __restrict b_out,
-                                            double* __restrict w, double cs, double cd, double z, double inv_m,
-                                            double omega_c, std::size_t j0, std::size_t j1) {
-    const double two_z = 2.0 * z, same = sliding_on_threshold(cs, cd, inv_m, omega_c);
+// The same with side friction uniform along the section (a constant inclination): the law's constants
+// are shared and the loop streams only the two wave buffers and the speeds.
+DS_CLONES void uniform_nodes_const_friction(double* __restrict A, double* __restrict B, double* __restrict w,
+                                            double cs, double cd, double z, CoulombConstants k, std::size_t j0,
+                                            std::size_t j1) {
+    const double two_z = 2.0 * z;
     for (std::size_t j = j0; j < j1; ++j) {
-        const double alpha = a_in[j - 1], beta = b_in[j];
-        const double omega = coulomb_node_speed(alpha - beta, inv_m, cs, cd, same, w[j]);
+        const double alpha = A[j], beta = B[j];
+        const double omega = coulomb_node_speed(alpha - beta, cs, cd, k, w[j]);
         w[j] = omega;
-        a_out[j] = beta + two_z * omega;
-        b_out[j - 1] = alpha - two_z * omega;
+        A[j] = beta + two_z * omega;
+        B[j] = alpha - two_z * omega;
     }
 }
 
 // A section joint: impedance za above, zb below.
-void joint_node(const Grid& g, const WaveBuffers& buf, std::size_t j, double omega_c) {
+void joint_node(const Grid& g, double* A, double* B, double* w, std::size_t j, double omega_c) {
     const double za = g.seg_impedance[j - 1], zb = g.seg_impedance[j];
-    const double alpha = buf.a_in[j - 1], beta = buf.b_in[j];
-    const double inv_m = 1.0 / (za + zb + g.node_viscous[j]);
+    const double alpha = A[j], beta = B[j];
     const double cs = g.node_static[j], cd = g.node_dynamic[j];
-    const double omega =
-        coulomb_node_speed(alpha - beta, inv_m, cs, cd, sliding_on_threshold(cs, cd, inv_m, omega_c), buf.speed[j]);
-    buf.speed[j] = omega;
-    buf.a_out[j] = beta + 2.0 * zb * omega;
-    buf.b_out[j - 1] = alpha - 2.0 * za * omega;
+    const CoulombConstants k = coulomb_constants(cs, cd, za + zb + g.node_viscous[j], omega_c);
+    const double omega = coulomb_node_speed(alpha - beta, cs, cd, k, w[j]);
+    w[j] = omega;
+    A[j] = beta + 2.0 * zb * omega;
+    B[j] = alpha - 2.0 * za * omega;
 }
 
 }  // namespace
 
-void update_interior(const Grid& g, const WaveBuffers& buf, double omega_c) {
+void update_interior(const Grid& g, double* A, double* B, double* speed, double omega_c) {
     for (std::size_t k = 0; k < g.sections.size(); ++k) {
         const SectionSpan& s = g.sections[k];
-        if (k > 0) joint_node(g, buf, s.first_segment, omega_c);
+        if (k > 0) joint_node(g, A, B, speed, s.first_segment, omega_c);
         const std::size_t j0 = s.first_segment + 1, j1 = s.first_segment + s.cells;
         if (j0 >= j1) continue;
-        const double inv_m = 1.0 / (2.0 * s.impedance + g.node_viscous[j0]);
+        const double M = 2.0 * s.impedance + g.node_viscous[j0];
         if (s.uniform_friction) {
-            uniform_nodes_const_friction(buf.a_in, buf.b_in, buf.a_out, buf.b_out, buf.speed, g.node_static[j0],
-                                         g.node_dynamic[j0], s.impedance, inv_m, omega_c, j0, j1);
-            continue;
+            const double cs = g.node_static[j0], cd = g.node_dynamic[j0];
+            uniform_nodes_const_friction(A, B, speed, cs, cd, s.impedance, coulomb_constants(cs, cd, M, omega_c), j0,
+                                         j1);
+        } else {
+            uniform_nodes(A, B, speed, g.node_static.data(), g.node_dynamic.data(), s.impedance, M, omega_c, j0, j1);
         }
-        uniform_nodes(buf.a_in, buf.b_in, buf.a_out, buf.b_out, buf.speed, g.node_static.data(),
-                      g.node_dynamic.data(), s.impedance, inv_m, omega_c, j0, j1);
     }
 }
 

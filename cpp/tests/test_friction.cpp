@@ -22,32 +22,35 @@ Parameters inclined() {
 }  // namespace
 
 TEST(closed_form_node_law_matches_general_solver) {
-    auto f = [](double, double& slope) { slope = 0.0; return 3.0; };
     const double M = 7.0, cs = 5.0, cd = 3.0;
-    for (double R : {-20.0, -5.0, -4.0, -3.0, -1.0, 0.0, 1.0, 3.0, 4.9, 5.0, 5.1, 20.0})
-        for (double prev : {-1.0, 0.0, 1e-3, 2.0})
-            for (double wc : {0.0, 0.05}) {
-                const NodeSolution g = solve_node(M, R, cs, cd, cd, f, prev, wc);
-                CHECK_NEAR(coulomb_node_speed(R, 1.0 / M, cs, cd, sliding_on_threshold(cs, cd, 1.0 / M, wc), prev), g.omega,
-                           1e-14);
+    for (double wc : {0.0, 0.05, 0.5, 5.0})
+        for (double R : {-60.0, -20.0, -8.0, -5.0, -4.0, -3.0, -1.0, 0.0, 1.0, 3.0, 4.9, 5.0, 5.1, 6.0, 8.0, 20.0})
+            for (double prev : {-1.0, 0.0, 1e-3, 2.0}) {
+                auto f = [&](double u, double& slope) { return side_sliding_torque(u, cs, cd, wc, slope); };
+                const NodeSolution g = solve_node(M, R, cs, wc > 0.0 ? cs : cd, cd, f, prev);
+                const double closed = coulomb_node_speed(R, cs, cd, coulomb_constants(cs, cd, M, wc), prev);
+                CHECK_NEAR(closed, g.omega, 1e-13);
             }
 }
 
 TEST(stuck_node_has_exactly_zero_speed) {
-    // Stuck within the capacity, whatever the previous state.
     // M = 10, C_s = 5, C_d = 3.
     auto speed = [](double R, double prev, double wc) {
-        return coulomb_node_speed(R, 0.1, 5.0, 3.0, sliding_on_threshold(5.0, 3.0, 0.1, wc), prev);
+        return coulomb_node_speed(R, 5.0, 3.0, coulomb_constants(5.0, 3.0, 10.0, wc), prev);
     };
     CHECK(speed(4.0, 0.0, 0.0) == 0.0);
-    // Sliding on at speed (4 − 3)/10 = 0.1 in the same direction...
+    // ω_c = 0: sliding on at speed (4 − 3)/10 = 0.1 in the same direction...
     CHECK_NEAR(speed(4.0, 1.0, 0.0), 0.1, 1e-15);
-    // ...but sticks when that speed is inside the stick band.
+    // ...but a transition band makes the friction static-like at low speed: the node sticks.
     CHECK(speed(4.0, 1.0, 0.2) == 0.0);
     // Reversal within the capacity: sticks.
     CHECK(speed(-4.0, 1.0, 0.0) == 0.0);
-    // Above the capacity: slides in the direction of R against the dynamic torque.
+    // Above the capacity: slides in the direction of R against the dynamic torque...
     CHECK_NEAR(speed(-6.0, 1.0, 0.0), -0.3, 1e-15);
+    // ...or, inside the transition band, against f(u) = C_d + (C_s − C_d)(1 − u/ω_c): 10u + 5 − 4u = 6.
+    CHECK_NEAR(speed(-6.0, 1.0, 0.5), -1.0 / 6.0, 1e-15);
+    // A slip front stopping with R = C_d up to round-off sticks reproducibly.
+    CHECK(speed(3.0 * (1.0 + 1e-15), 1.0, 0.0) == 0.0);
 }
 
 TEST(torque_below_breakaway_stops_the_string_exactly) {

@@ -12,6 +12,7 @@
 #include "io_types.hpp"
 #include "parameters.hpp"
 #include "state.hpp"
+#include "wave.hpp"
 
 namespace drillstring {
 
@@ -36,6 +37,7 @@ public:
     void reset(double start_time);  // the initial state of initial.speed, inputs kept
     void set_inputs(const Inputs& in);  // validates (throws ParameterError)
     const Inputs& inputs() const { return state_.inputs; }
+    double start_time() const { return state_.start_time; }
 
     void step();
     void step(std::int64_t n);
@@ -48,7 +50,7 @@ public:
     Outputs outputs() const;
     Profile profile() const;
 
-    const State& state() const { return state_; }
+    State state() const;             // a full copy
     void set_state(const State& s);  // throws StateError if s belongs to another grid
     std::vector<std::uint8_t> serialize_state() const;
     void deserialize_state(const std::uint8_t* data, std::size_t size);
@@ -58,8 +60,8 @@ private:
     Parameters params_;
     Grid grid_;
     std::unique_ptr<BitLaw> bit_law_;
-    State state_;
-    std::vector<double> next_down_, next_up_;  // scratch for the double-buffered wave update
+    State state_;      // everything but the waves, which live in waves_
+    WaveStore waves_;  // α, β per segment, updated in place
 };
 
 }  // namespace drillstring
