@@ -12,7 +12,7 @@ export PATH="$PWD/.venv/bin:$PATH"  # cmake, ninja and python of the venv
 
 mkdir -p build
 # C++ unit tests: Eigen from the system or the eigency wheel in .venv (see cmake/FindEigenHeaders.cmake).
-cmake -S . -B build/ctest -G Ninja -DDRILLSTRING_BUILD_TESTS=ON -DDRILLSTRING_BUILD_PYTHON=OFF \
+cmake -S . -B build/ctest -G Ninja -DDRILLSTRING_BUILD_TESTS=ON -DDRILLSTRING_BUILD_PYTHON=OFF -DDRILLSTRING_BUILD_FMU=OFF \
       -DPython3_EXECUTABLE="$PWD/.venv/bin/python" > build/ctest.configure.log 2>&1 \
   || { cat build/ctest.configure.log; exit 1; }
 cmake --build build/ctest --parallel 2

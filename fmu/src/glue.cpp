@@ -28,7 +28,7 @@ std::string file_uri_to_path(const char* uri) {
     if (rest.empty() || rest[0] != '/') return "";
     std::string path;
     for (std::size_t i = 0; i < rest.size(); ++i) {
-        if (rest[i] == '%' && i + 2 < rest.size() + 0 && hex_value(rest[i + 1]) >= 0 && hex_value(rest[i + 2]) >= 0) {
+        if (rest[i] == '%' && i + 2 < rest.size() && hex_value(rest[i + 1]) >= 0 && hex_value(rest[i + 2]) >= 0) {
             path += static_cast<char>(hex_value(rest[i + 1]) * 16 + hex_value(rest[i + 2]));
             i += 2;
         } else {

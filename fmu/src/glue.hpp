@@ -18,7 +18,7 @@ std::string directory_path(const char* path);
 // printf-style loggers (FMI 2) would interpret '%' in our messages.
 std::string escape_percent(const std::string& s);
 
-inline unsigned mask(Mode m) { return static_cast<unsigned>(m); }
+constexpr unsigned mask(Mode m) { return static_cast<unsigned>(m); }
 inline constexpr unsigned kAnyMode = ~0u;
 
 // Logs a call with its arguments under logCalls (formatted only when that category is on).

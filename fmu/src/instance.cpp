@@ -218,7 +218,8 @@ struct Instance::Snapshot {
 };
 
 void Instance::free_state(Snapshot* s) { delete s; }
-void Instance::replace_state(Snapshot& dst, std::unique_ptr<Snapshot> src) { dst = std::move(*src); }
+void Instance::replace_state(Snapshot& dst, SnapshotPtr src) { dst = std::move(*src); }
+void Instance::SnapshotDeleter::operator()(Snapshot* s) const { delete s; }
 
 Instance::Instance(int fmi_version, std::string instance_name, std::string resource_dir, bool logging_on,
                    LogSink sink)
@@ -321,7 +322,17 @@ Parameters Instance::effective_parameters() const {
 }
 
 std::unique_ptr<Simulator> Instance::build_simulator() const {
-    auto sim = std::make_unique<Simulator>(effective_parameters(), start_time_);
+    Parameters p = effective_parameters();
+    std::unique_ptr<Simulator> sim;
+    try {
+        sim = std::make_unique<Simulator>(std::move(p), start_time_);
+    } catch (const ParameterError& e) {
+        // A bad value that came from the case file: say so, with the file.
+        const std::string& n = e.name();
+        if (!case_file_.empty() && (n.rfind("sections[", 0) == 0 || n.rfind("side_friction.profile", 0) == 0))
+            throw FmuError("case.file '" + resolve_case_file() + "': " + e.what());
+        throw;
+    }
     sim->set_inputs(inputs_);
     return sim;
 }
@@ -574,8 +585,8 @@ void Instance::set_string(std::uint32_t vr, const char* value) {
 }
 
 // --- FMU state -----------------------------------------------------------------------------------------
-std::unique_ptr<Instance::Snapshot> Instance::get_state() const {
-    auto s = std::make_unique<Snapshot>();
+Instance::SnapshotPtr Instance::get_state() const {
+    SnapshotPtr s(new Snapshot());
     s->mode = mode_;
     s->params = params_;
     s->case_file = case_file_;
@@ -649,7 +660,7 @@ std::vector<std::uint8_t> Instance::serialize(const Snapshot& s) const {
     return std::move(w.out);
 }
 
-std::unique_ptr<Instance::Snapshot> Instance::deserialize(const std::uint8_t* data, std::size_t size) const {
+Instance::SnapshotPtr Instance::deserialize(const std::uint8_t* data, std::size_t size) const {
     if (!data || size < 8 || std::memcmp(data, kMagic, 8) != 0)
         throw StateError("not a serialized DrillString FMU state (bad magic bytes)");
     Reader r{data + 8, size - 8};
@@ -659,7 +670,7 @@ std::unique_ptr<Instance::Snapshot> Instance::deserialize(const std::uint8_t* da
                          std::to_string(kFormatVersion) + ")");
     if (r.str() != instantiation_token())
         throw StateError("the serialized FMU state comes from another build of the FMU (instantiation token differs)");
-    auto s = std::make_unique<Snapshot>();
+    SnapshotPtr s(new Snapshot());
     const std::uint32_t mode = r.u32();
     if (mode != static_cast<std::uint32_t>(Mode::Instantiated) && mode != static_cast<std::uint32_t>(Mode::Initialization) &&
         mode != static_cast<std::uint32_t>(Mode::Step) && mode != static_cast<std::uint32_t>(Mode::Terminated))

@@ -97,12 +97,16 @@ public:
 
     // --- FMU state
     struct Snapshot;
-    std::unique_ptr<Snapshot> get_state() const;
+    struct SnapshotDeleter {
+        void operator()(Snapshot* s) const;
+    };
+    using SnapshotPtr = std::unique_ptr<Snapshot, SnapshotDeleter>;
+    SnapshotPtr get_state() const;
     void set_state(const Snapshot& s);
     std::vector<std::uint8_t> serialize(const Snapshot& s) const;
-    std::unique_ptr<Snapshot> deserialize(const std::uint8_t* data, std::size_t size) const;
+    SnapshotPtr deserialize(const std::uint8_t* data, std::size_t size) const;
     static void free_state(Snapshot* s);
-    static void replace_state(Snapshot& dst, std::unique_ptr<Snapshot> src);  // reuse a state object
+    static void replace_state(Snapshot& dst, SnapshotPtr src);  // reuse a state object
 
     // Names the FMI type of a variable kind in messages ("Real"/"Float64", ...).
     const char* float_type() const { return fmi_version_ == 2 ? "Real" : "Float64"; }

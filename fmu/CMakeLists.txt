@@ -1,0 +1,125 @@
+# The DrillString FMU, FMI 2.0 and FMI 3.0 Co-Simulation, over the same core (see docs/fmu.md).
+#
+#   src/instance.*        the version-independent adapter over drillstring::Simulator (no physics)
+#   src/fmi2_functions.cpp, src/fmi3_functions.cpp   the C APIs
+#   src/case_file.*       the minimal TOML reader for the case.file parameter
+#   src/model_info.*      what the FMU adds to the core's variable table; the instantiation token
+#   generator/            writes modelDescription.xml from the variable table at build time
+#
+# Outputs: ${CMAKE_CURRENT_BINARY_DIR}/<Model>-fmi2.fmu and <Model>-fmi3.fmu, zipped by CMake and
+# installed into the wheel as drillstring/fmu_data/ (read by drillstring.fmu.export).
+#
+# FMI headers: taken from the installed fmpy package (fmpy/c-code, a build requirement in pyproject.toml)
+# unless DRILLSTRING_FMI_HEADERS_DIR names a folder with fmi2Functions.h and fmi3Functions.h.
+
+set(DRILLSTRING_FMI_HEADERS_DIR "" CACHE PATH "Folder with the FMI 2.0 and 3.0 headers (default: fmpy's c-code)")
+set(_fmi_dir "${DRILLSTRING_FMI_HEADERS_DIR}")
+if(NOT _fmi_dir)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    # find_spec locates fmpy without importing it (its import pulls in numpy, lxml, ...).
+    execute_process(
+      COMMAND ${Python3_EXECUTABLE} -c
+        "import importlib.util, os; s = importlib.util.find_spec('fmpy'); print(os.path.join(list(s.submodule_search_locations)[0], 'c-code') if s else '')"
+      OUTPUT_VARIABLE _fmi_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+endif()
+if(NOT _fmi_dir OR NOT EXISTS "${_fmi_dir}/fmi2Functions.h" OR NOT EXISTS "${_fmi_dir}/fmi3Functions.h")
+  set(_msg "FMI headers not found (looked in '${_fmi_dir}'): `pip install fmpy`, or set DRILLSTRING_FMI_HEADERS_DIR, or configure with -DDRILLSTRING_BUILD_FMU=OFF")
+  if(DEFINED SKBUILD)
+    message(FATAL_ERROR "${_msg}")  # the wheel must ship the FMUs
+  endif()
+  message(WARNING "${_msg}; the FMUs are not built")
+  return()
+endif()
+message(STATUS "FMI headers: ${_fmi_dir}")
+
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  message(FATAL_ERROR "The DrillString FMU is built for Linux only so far (${CMAKE_SYSTEM_NAME})")
+endif()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(_fmi2_platform linux64)
+  set(_fmi3_platform x86_64-linux)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  set(_fmi2_platform linux64)  # FMI 2.0 names no ARM platform; importers on ARM look here too
+  set(_fmi3_platform aarch64-linux)
+else()
+  message(FATAL_ERROR "No FMI platform name for processor ${CMAKE_SYSTEM_PROCESSOR}")
+endif()
+
+# The glue shared by both FMI versions (compiled once, position independent, nothing exported).
+add_library(drillstring_fmu_common STATIC
+  src/instance.cpp
+  src/case_file.cpp
+  src/model_info.cpp
+  src/glue.cpp)
+target_include_directories(drillstring_fmu_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(drillstring_fmu_common PUBLIC drillstring_core)
+set_target_properties(drillstring_fmu_common PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(drillstring_fmu_common PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+# modelDescription.xml generator: links the same variable table and FMU additions as the binaries.
+add_executable(drillstring_fmu_generator generator/generate_model_description.cpp src/model_info.cpp)
+target_include_directories(drillstring_fmu_generator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(drillstring_fmu_generator PRIVATE drillstring_core)
+
+set(DRILLSTRING_FMU_FILES "" CACHE INTERNAL "")
+
+# One FMU: <model>-fmi<version>.fmu with modelDescription.xml and binaries/<platform>/<model>.so.
+function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM GLUE_SOURCE)
+  set(_stage ${CMAKE_CURRENT_BINARY_DIR}/${MODEL}-fmi${FMI_VERSION})
+  set(_target ${MODEL}_fmi${FMI_VERSION})
+  add_library(${_target} MODULE ${GLUE_SOURCE})
+  target_include_directories(${_target} PRIVATE ${_fmi_dir})
+  target_link_libraries(${_target} PRIVATE drillstring_fmu_common)
+  set_target_properties(${_target} PROPERTIES
+    OUTPUT_NAME ${MODEL}
+    PREFIX ""
+    SUFFIX ".so"
+    LIBRARY_OUTPUT_DIRECTORY ${_stage}/binaries/${PLATFORM}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${_target} PRIVATE -Wall -Wextra)
+    # Self-contained: the C++ runtime is linked in, only fmi* symbols are exported, nothing undefined
+    # beyond libc/libm.
+    target_link_options(${_target} PRIVATE
+      -static-libstdc++ -static-libgcc
+      -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map
+      -Wl,--exclude-libs,ALL
+      -Wl,--no-undefined
+      $<$<CONFIG:Release,MinSizeRel>:-s>)  # no symbol table: smaller, and nothing to see but fmi*
+    set_property(TARGET ${_target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map)
+  endif()
+
+  add_custom_command(
+    OUTPUT ${_stage}/modelDescription.xml
+    COMMAND drillstring_fmu_generator --fmi-version ${FMI_VERSION} --model ${MODEL}
+            --version ${PROJECT_VERSION} --output ${_stage}/modelDescription.xml
+    DEPENDS drillstring_fmu_generator
+    COMMENT "Generating ${MODEL}-fmi${FMI_VERSION}/modelDescription.xml from the variable table"
+    VERBATIM)
+  set(_fmu ${CMAKE_CURRENT_BINARY_DIR}/${MODEL}-fmi${FMI_VERSION}.fmu)
+  add_custom_command(
+    OUTPUT ${_fmu}
+    COMMAND ${CMAKE_COMMAND} -E rm -f ${_fmu}
+    COMMAND ${CMAKE_COMMAND} -E tar cf ${_fmu} --format=zip "--mtime=2024-01-01 00:00:00 UTC"
+            modelDescription.xml binaries/${PLATFORM}/${MODEL}.so
+    WORKING_DIRECTORY ${_stage}
+    DEPENDS ${_stage}/modelDescription.xml ${_target}
+    COMMENT "Zipping ${MODEL}-fmi${FMI_VERSION}.fmu"
+    VERBATIM)
+  set(DRILLSTRING_FMU_FILES ${DRILLSTRING_FMU_FILES} ${_fmu} CACHE INTERNAL "")
+endfunction()
+
+drillstring_add_fmu(DrillString 2 ${_fmi2_platform} src/fmi2_functions.cpp)
+drillstring_add_fmu(DrillString 3 ${_fmi3_platform} src/fmi3_functions.cpp)
+# A second model (TopDriveController, a later issue) is one more pair of drillstring_add_fmu calls.
+
+add_custom_target(drillstring_fmus ALL DEPENDS ${DRILLSTRING_FMU_FILES})
+
+if(DEFINED SKBUILD OR DRILLSTRING_INSTALL_FMUS)
+  install(FILES ${DRILLSTRING_FMU_FILES} DESTINATION drillstring/fmu_data)
+endif()

@@ -1,0 +1,379 @@
+// Writes modelDescription.xml for FMI 2.0 or 3.0 Co-Simulation from the core's variable table
+// (drillstring/variables.hpp) and the FMU layer's additions (fmu/src/model_info.hpp). CMake compiles and
+// runs it at build time, so the description is never kept by hand:
+//
+//   generate_model_description --fmi-version 2|3 --model DrillString --version X.Y.Z --output FILE
+//
+// Units are parsed from the table's unit strings ("N.m.s/rad", "kg/m3", ...) into SI base-unit
+// exponents; a unit it cannot parse fails the build.
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "drillstring/variables.hpp"
+#include "model_info.hpp"
+
+namespace {
+
+using namespace drillstring;
+namespace fmu = drillstring::fmu;
+
+// --- units ---------------------------------------------------------------------------------------------
+struct Dimension {
+    int kg = 0, m = 0, s = 0, A = 0, K = 0, mol = 0, cd = 0, rad = 0;
+    Dimension& add(const Dimension& o, int power) {
+        kg += power * o.kg, m += power * o.m, s += power * o.s, A += power * o.A, K += power * o.K;
+        mol += power * o.mol, cd += power * o.cd, rad += power * o.rad;
+        return *this;
+    }
+};
+
+const std::map<std::string, Dimension>& symbols() {
+    static const std::map<std::string, Dimension> table = [] {
+        std::map<std::string, Dimension> t;
+        t["1"] = {};
+        t["kg"].kg = 1;
+        t["m"].m = 1;
+        t["s"].s = 1;
+        t["A"].A = 1;
+        t["K"].K = 1;
+        t["mol"].mol = 1;
+        t["cd"].cd = 1;
+        t["rad"].rad = 1;
+        Dimension newton;
+        newton.kg = 1, newton.m = 1, newton.s = -2;
+        t["N"] = newton;
+        Dimension pascal = newton;
+        pascal.m -= 2;
+        t["Pa"] = pascal;
+        Dimension joule = newton;
+        joule.m += 1;
+        t["J"] = joule;
+        Dimension watt = joule;
+        watt.s -= 1;
+        t["W"] = watt;
+        return t;
+    }();
+    return table;
+}
+
+// One factor: a symbol with an optional integer exponent ("m3", "s-1").
+void add_factor(Dimension& d, const std::string& token, int sign, const std::string& unit) {
+    std::size_t i = 0;
+    while (i < token.size() && std::isalpha(static_cast<unsigned char>(token[i]))) ++i;
+    std::string symbol = token.substr(0, i);
+    int power = 1;
+    if (symbol.empty()) {
+        symbol = token;  // "1"
+    } else if (i < token.size()) {
+        const auto r = std::from_chars(token.data() + i, token.data() + token.size(), power);
+        if (r.ec != std::errc() || r.ptr != token.data() + token.size())
+            throw std::runtime_error("unit '" + unit + "': cannot read the factor '" + token + "'");
+    }
+    const auto it = symbols().find(symbol);
+    if (it == symbols().end()) throw std::runtime_error("unit '" + unit + "': unknown symbol '" + symbol + "'");
+    d.add(it->second, sign * power);
+}
+
+Dimension parse_unit(const std::string& unit) {
+    Dimension d;
+    std::size_t start = 0;
+    int sign = 1;
+    for (std::size_t i = 0; i <= unit.size(); ++i) {
+        if (i == unit.size() || unit[i] == '.' || unit[i] == '/') {
+            const std::string token = unit.substr(start, i - start);
+            if (token.empty()) throw std::runtime_error("unit '" + unit + "': empty factor");
+            add_factor(d, token, sign, unit);
+            if (i < unit.size() && unit[i] == '/') sign = -1;  // everything after '/' is in the denominator
+            start = i + 1;
+        }
+    }
+    return d;
+}
+
+struct DisplayUnit {
+    const char* unit;
+    const char* name;
+    double factor;  // display value = factor · value
+};
+// Convenience display units for importers' plots; values stay SI.
+const DisplayUnit kDisplayUnits[] = {
+    {"rad/s", "rpm", 30.0 / 3.14159265358979323846},
+    {"rad", "deg", 180.0 / 3.14159265358979323846},
+    {"rad", "rev", 0.5 / 3.14159265358979323846},
+    {"N.m", "kN.m", 1e-3},
+    {"N", "kN", 1e-3},
+};
+
+// --- XML -----------------------------------------------------------------------------------------------
+std::string esc(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            case '\'': out += "&apos;"; break;
+            default: out += c;
+        }
+    }
+    return out;
+}
+
+// Shortest text that reads back to the same double.
+std::string num(double x) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, x);
+    return std::string(buf, r.ptr);
+}
+
+std::string attr(const char* name, const std::string& value) { return std::string(" ") + name + "=\"" + esc(value) + "\""; }
+
+struct Row {
+    std::string element;  // the whole variable element
+    std::uint32_t vr;
+    bool output_like;      // listed in Outputs (FMI 2) / Output (FMI 3)
+    bool initial_unknown;  // listed in InitialUnknowns
+};
+
+// min/max attributes of a table variable. FMI ranges are inclusive; an exclusive lower bound 0 is written
+// as the smallest normal double (a subnormal would make strtod report ERANGE in some importers), any other
+// as the next double above it. Either is at least as strict as the FMU's own check.
+std::string range_attrs(const VariableInfo& v, bool integer) {
+    std::string a;
+    if (std::isfinite(v.min)) {
+        double lo = v.min;
+        if (!v.min_inclusive) {
+            if (integer) lo = v.min + 1.0;
+            else if (v.min == 0.0) lo = std::numeric_limits<double>::min();
+            else lo = std::nextafter(v.min, HUGE_VAL);
+        }
+        a += attr("min", integer ? std::to_string(static_cast<long long>(lo)) : num(lo));
+    }
+    if (std::isfinite(v.max)) a += attr("max", integer ? std::to_string(static_cast<long long>(v.max)) : num(v.max));
+    return a;
+}
+
+std::vector<Row> rows(int fmi) {
+    std::vector<Row> out;
+    if (fmi == 3) {
+        Row t;
+        t.vr = fmu::kTimeValueReference;
+        t.output_like = t.initial_unknown = false;
+        t.element = "    <Float64" + attr("name", "time") + attr("valueReference", "0") +
+                    attr("causality", "independent") + attr("variability", "continuous") +
+                    attr("description", "Simulation time") + attr("unit", "s") + "/>\n";
+        out.push_back(t);
+    }
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        const std::uint32_t vr = value_reference(i);
+        if (vr >= 1000) throw std::runtime_error("the core table has reached the FMU's own value references (1000)");
+        const bool integer = v.type == VarType::Integer;
+        std::string causality = to_string(v.causality), variability, initial;
+        switch (v.causality) {
+            case Causality::Input: variability = integer ? "discrete" : "continuous"; break;
+            case Causality::Output:
+                variability = integer ? "discrete" : "continuous";
+                initial = "calculated";
+                break;
+            case Causality::Parameter:
+                variability = "fixed";
+                initial = "exact";
+                break;
+            case Causality::CalculatedParameter:
+                variability = "fixed";
+                initial = "calculated";
+                break;
+        }
+        std::string head = attr("name", v.name) + attr("valueReference", std::to_string(vr)) +
+                           attr("description", v.description) + attr("causality", causality) +
+                           attr("variability", variability);
+        if (!initial.empty()) head += attr("initial", initial);
+        const bool has_start = v.causality == Causality::Input || v.causality == Causality::Parameter;
+        std::string value;  // type-specific attributes
+        if (!integer && v.unit[0] != '\0') value += attr("unit", v.unit);
+        if (has_start) value += attr("start", integer ? std::to_string(static_cast<long long>(v.start)) : num(v.start));
+        if (v.causality != Causality::Output) value += range_attrs(v, integer);
+        Row r;
+        r.vr = vr;
+        r.output_like = v.causality == Causality::Output;
+        r.initial_unknown = v.causality == Causality::Output || v.causality == Causality::CalculatedParameter;
+        if (fmi == 2) {
+            r.element = "    <ScalarVariable" + head + ">\n      <" + (integer ? "Integer" : "Real") + value +
+                        "/>\n    </ScalarVariable>\n";
+        } else {
+            const std::string type = integer ? "Int32" : "Float64";
+            r.element = "    <" + type + head + value + "/>\n";
+        }
+        out.push_back(r);
+    }
+    for (std::size_t i = 0; i < fmu::extra_variable_count(); ++i) {
+        const fmu::ExtraVariable& e = fmu::extra_variables()[i];
+        const std::string head = attr("name", e.name) + attr("valueReference", std::to_string(e.value_reference)) +
+                                 attr("description", e.description) + attr("causality", e.causality) +
+                                 attr("variability", e.variability);
+        Row r;
+        r.vr = e.value_reference;
+        r.output_like = r.initial_unknown = false;
+        if (fmi == 2) {
+            r.element = "    <ScalarVariable" + head + ">\n      <String" + attr("start", e.start) +
+                        "/>\n    </ScalarVariable>\n";
+        } else {
+            r.element = "    <String" + head + ">\n      <Start" + attr("value", e.start) + "/>\n    </String>\n";
+        }
+        out.push_back(r);
+    }
+    return out;
+}
+
+std::string unit_definitions(int fmi) {
+    std::vector<std::string> units;
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.type == VarType::Real && v.unit[0] != '\0') units.push_back(v.unit);
+    }
+    if (fmi == 3) units.push_back("s");
+    std::sort(units.begin(), units.end());
+    units.erase(std::unique(units.begin(), units.end()), units.end());
+    std::ostringstream os;
+    os << "  <UnitDefinitions>\n";
+    for (const std::string& u : units) {
+        const Dimension d = parse_unit(u);
+        os << "    <Unit" << attr("name", u) << ">\n      <BaseUnit";
+        const std::pair<const char*, int> exps[] = {{"kg", d.kg}, {"m", d.m},     {"s", d.s},   {"A", d.A},
+                                                    {"K", d.K},   {"mol", d.mol}, {"cd", d.cd}, {"rad", d.rad}};
+        for (const auto& e : exps)
+            if (e.second != 0) os << attr(e.first, std::to_string(e.second));
+        os << "/>\n";
+        for (const DisplayUnit& du : kDisplayUnits)
+            if (u == du.unit) os << "      <DisplayUnit" << attr("name", du.name) << attr("factor", num(du.factor)) << "/>\n";
+        os << "    </Unit>\n";
+    }
+    os << "  </UnitDefinitions>\n";
+    return os.str();
+}
+
+std::string log_categories() {
+    std::ostringstream os;
+    os << "  <LogCategories>\n";
+    for (int i = 0; i < fmu::kLogCategoryCount; ++i)
+        os << "    <Category" << attr("name", fmu::log_category(i).name)
+           << attr("description", fmu::log_category(i).description) << "/>\n";
+    os << "  </LogCategories>\n";
+    return os.str();
+}
+
+std::string default_experiment() {
+    return "  <DefaultExperiment" + attr("startTime", num(fmu::kDefaultStartTime)) +
+           attr("stopTime", num(fmu::kDefaultStopTime)) + attr("stepSize", num(fmu::kDefaultStepSize)) + "/>\n";
+}
+
+std::string model_description(int fmi, const std::string& model, const std::string& version) {
+    const std::vector<Row> vars = rows(fmi);
+    const std::string token = fmu::instantiation_token();
+    const std::string tool = "drillstring " + version + " (modelDescription generated from the variable table)";
+    std::ostringstream os;
+    os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    os << "<fmiModelDescription" << attr("fmiVersion", fmi == 2 ? "2.0" : "3.0") << attr("modelName", model)
+       << attr(fmi == 2 ? "guid" : "instantiationToken", token) << attr("description", fmu::kModelDescription)
+       << attr("version", version) << attr("generationTool", tool) << attr("license", "MIT")
+       << attr("variableNamingConvention", "structured");
+    if (fmi == 2) os << attr("numberOfEventIndicators", "0");
+    os << ">\n";
+    if (fmi == 2) {
+        os << "  <CoSimulation" << attr("modelIdentifier", model) << attr("needsExecutionTool", "false")
+           << attr("canHandleVariableCommunicationStepSize", "true") << attr("canInterpolateInputs", "false")
+           << attr("maxOutputDerivativeOrder", "0") << attr("canRunAsynchronuously", "false")
+           << attr("canBeInstantiatedOnlyOncePerProcess", "false")
+           << attr("canNotUseMemoryManagementFunctions", "true") << attr("canGetAndSetFMUstate", "true")
+           << attr("canSerializeFMUstate", "true") << attr("providesDirectionalDerivative", "false") << "/>\n";
+    } else {
+        os << "  <CoSimulation" << attr("modelIdentifier", model) << attr("needsExecutionTool", "false")
+           << attr("canBeInstantiatedOnlyOncePerProcess", "false") << attr("canGetAndSetFMUState", "true")
+           << attr("canSerializeFMUState", "true") << attr("providesDirectionalDerivatives", "false")
+           << attr("providesAdjointDerivatives", "false") << attr("providesPerElementDependencies", "false")
+           << attr("canHandleVariableCommunicationStepSize", "true") << attr("maxOutputDerivativeOrder", "0")
+           << attr("providesIntermediateUpdate", "false") << attr("mightReturnEarlyFromDoStep", "false")
+           << attr("canReturnEarlyAfterIntermediateUpdate", "false") << attr("hasEventMode", "false")
+           << attr("providesEvaluateDiscreteStates", "false") << "/>\n";
+    }
+    os << unit_definitions(fmi) << log_categories() << default_experiment();
+    os << "  <ModelVariables>\n";
+    for (const Row& r : vars) os << r.element;
+    os << "  </ModelVariables>\n";
+    // Outputs: no direct feedthrough (dependencies=""): they are fixed at the end of each doStep and do not
+    // change when inputs are set before the next one. InitialUnknowns: no dependencies attribute, i.e. they
+    // may depend on every parameter and input.
+    os << "  <ModelStructure>\n";
+    if (fmi == 2) {
+        os << "    <Outputs>\n";
+        for (std::size_t i = 0; i < vars.size(); ++i)
+            if (vars[i].output_like)
+                os << "      <Unknown" << attr("index", std::to_string(i + 1)) << attr("dependencies", "") << "/>\n";
+        os << "    </Outputs>\n    <InitialUnknowns>\n";
+        for (std::size_t i = 0; i < vars.size(); ++i)
+            if (vars[i].initial_unknown) os << "      <Unknown" << attr("index", std::to_string(i + 1)) << "/>\n";
+        os << "    </InitialUnknowns>\n";
+    } else {
+        for (const Row& r : vars)
+            if (r.output_like)
+                os << "    <Output" << attr("valueReference", std::to_string(r.vr)) << attr("dependencies", "") << "/>\n";
+        for (const Row& r : vars)
+            if (r.initial_unknown) os << "    <InitialUnknown" << attr("valueReference", std::to_string(r.vr)) << "/>\n";
+    }
+    os << "  </ModelStructure>\n";
+    os << "</fmiModelDescription>\n";
+    return os.str();
+}
+
+int usage() {
+    std::cerr << "usage: generate_model_description --fmi-version 2|3 --model DrillString --version X.Y.Z "
+                 "--output FILE\n";
+    return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int fmi = 0;
+    std::string model, version = "0", output;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (i + 1 >= argc) return usage();
+        const std::string v = argv[++i];
+        if (a == "--fmi-version") fmi = std::atoi(v.c_str());
+        else if (a == "--model") model = v;
+        else if (a == "--version") version = v;
+        else if (a == "--output") output = v;
+        else return usage();
+    }
+    if ((fmi != 2 && fmi != 3) || output.empty()) return usage();
+    if (model != fmu::kModelIdentifier) {
+        std::cerr << "generate_model_description: unknown model '" << model << "' (known: " << fmu::kModelIdentifier
+                  << ")\n";
+        return 2;
+    }
+    try {
+        const std::string xml = model_description(fmi, model, version);
+        std::ofstream f(output, std::ios::binary);
+        f << xml;
+        if (!f) throw std::runtime_error("cannot write " + output);
+    } catch (const std::exception& e) {
+        std::cerr << "generate_model_description: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

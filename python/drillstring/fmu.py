@@ -1,0 +1,98 @@
+"""The DrillString FMU: FMI 2.0 and FMI 3.0 Co-Simulation, built with the package and shipped inside it.
+
+The FMUs wrap the same C++ core as ``drillstring.simulate`` (same variable names, units and physics); they
+are self-contained (no Python, no dependency beyond the C/C++ runtime of the platform) and can be used
+in fmpy, the Open Simulation Platform (libcosim) or any other FMI importer::
+
+    import drillstring.fmu
+    path = drillstring.fmu.export("DrillString.fmu", fmi_version=2)
+
+    import fmpy
+    res = fmpy.simulate_fmu(str(path), stop_time=20.0, output_interval=0.01,
+                            start_values={"topdrive.mode": 1, "topdrive.speed_command": 10.0})
+
+or from the command line: ``drillstring fmu export --fmi-version 2 --output DrillString.fmu``.
+See docs/fmu.md for the variables, the time semantics, the state and the case-file parameter.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+import zipfile
+from pathlib import Path
+from typing import List, Tuple, Union
+
+# Models shipped as FMUs; a second one (TopDriveController) comes in a later issue.
+MODELS: Tuple[str, ...] = ("DrillString",)
+FMI_VERSIONS: Tuple[int, ...] = (2, 3)
+
+_DATA_DIR = Path(__file__).resolve().parent / "fmu_data"
+
+
+def _check(fmi_version, model: str) -> int:
+    try:
+        version = int(fmi_version)
+    except (TypeError, ValueError):
+        version = None
+    if version not in FMI_VERSIONS or isinstance(fmi_version, bool):
+        raise ValueError(f"fmi_version must be 2 or 3, got {fmi_version!r}")
+    if model not in MODELS:
+        raise ValueError(f"unknown model {model!r} (available: {', '.join(MODELS)})")
+    return version
+
+
+def packaged_fmu(fmi_version: int = 2, model: str = "DrillString") -> Path:
+    """The path of the FMU file inside the installed package (read-only; use :func:`export` to copy it)."""
+    version = _check(fmi_version, model)
+    path = _DATA_DIR / f"{model}-fmi{version}.fmu"
+    if not path.is_file():
+        raise FileNotFoundError(
+            f"{path} is missing: this installation of drillstring was built without its FMUs "
+            "(reinstall with `pip install .`; the build needs fmpy for the FMI headers)")
+    return path
+
+
+def available() -> List[Tuple[str, int]]:
+    """(model, fmi_version) of every FMU shipped in this installation."""
+    return [(m, v) for m in MODELS for v in FMI_VERSIONS if (_DATA_DIR / f"{m}-fmi{v}.fmu").is_file()]
+
+
+def export(path: Union[str, os.PathLike], fmi_version: int = 2, model: str = "DrillString",
+           *, overwrite: bool = True) -> Path:
+    """Write the FMU to ``path`` and return the path written.
+
+    ``path`` is a file name (``DrillString.fmu``) or an existing directory (the file is then
+    ``<dir>/<model>.fmu``); missing parent directories are created. ``fmi_version`` is 2 (FMI 2.0
+    Co-Simulation, binaries/linux64) or 3 (FMI 3.0 Co-Simulation, binaries/x86_64-linux).
+    """
+    source = packaged_fmu(fmi_version, model)
+    target = Path(path)
+    if target.is_dir():
+        target = target / f"{model}.fmu"
+    if target.exists() and not overwrite:
+        raise FileExistsError(f"{target} exists (pass overwrite=True to replace it)")
+    target.parent.mkdir(parents=True, exist_ok=True)
+    # Write next to the target, then rename: a reader never sees half a file.
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=str(target.parent))
+    try:
+        with os.fdopen(fd, "wb") as out, open(source, "rb") as src:
+            shutil.copyfileobj(src, out)
+        os.replace(tmp, target)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return target
+
+
+def model_description(fmi_version: int = 2, model: str = "DrillString") -> str:
+    """The modelDescription.xml of the packaged FMU, as text."""
+    with zipfile.ZipFile(packaged_fmu(fmi_version, model)) as z:
+        return z.read("modelDescription.xml").decode("utf-8")
+
+
+__all__ = ["FMI_VERSIONS", "MODELS", "available", "export", "model_description", "packaged_fmu"]

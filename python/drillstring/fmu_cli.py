@@ -1,0 +1,72 @@
+"""``drillstring fmu ...``: the FMU subcommands, plugged into ``drillstring.cli`` via ``add_subparser``.
+
+    drillstring fmu export --fmi-version {2,3} --output PATH [--model DrillString]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+from . import fmu
+
+EXPORT_DESCRIPTION = """\
+Write the DrillString FMU (FMI Co-Simulation, self-contained Linux x86-64 binary) to PATH, for use in
+fmpy, the Open Simulation Platform (libcosim) or any FMI importer. Its variables are the names of
+`drillstring variables`; FMI 2 and FMI 3 share them. Example:
+
+    drillstring fmu export --fmi-version 2 --output DrillString.fmu
+    python -c "import fmpy; print(fmpy.simulate_fmu('DrillString.fmu', stop_time=10.0,
+        start_values={'topdrive.mode': 1, 'topdrive.speed_command': 10.0})[-1])"
+"""
+
+
+def add_subparser(subparsers) -> None:
+    """Registers ``fmu`` (with its ``export`` action) on the ``drillstring`` command's subparsers."""
+    p = subparsers.add_parser(
+        "fmu", help="export the DrillString FMU (FMI 2.0 / 3.0 Co-Simulation) for other tools",
+        description="The DrillString FMU: the same solver as `drillstring simulate`, as an FMI "
+                    "Co-Simulation FMU (FMI 2.0 or 3.0).")
+    actions = p.add_subparsers(dest="fmu_command", metavar="ACTION")
+    e = actions.add_parser("export", help="write the FMU to a file",
+                           description=EXPORT_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+    e.add_argument("--fmi-version", type=int, choices=fmu.FMI_VERSIONS, default=2,
+                   help="FMI version of the FMU (default: 2)")
+    e.add_argument("--output", "-o", type=Path, required=True, metavar="PATH",
+                   help="file to write (e.g. DrillString.fmu), or an existing directory")
+    e.add_argument("--model", choices=fmu.MODELS, default="DrillString", help="model to export (default: DrillString)")
+    e.set_defaults(func=run_export)
+
+    def _help(args, parser=p) -> int:
+        parser.print_help()
+        return 2
+
+    p.set_defaults(func=_help)
+
+
+def run_export(args) -> int:
+    path = fmu.export(args.output, fmi_version=args.fmi_version, model=args.model)
+    size = path.stat().st_size
+    print(f"wrote {path} ({args.model}, FMI {args.fmi_version}.0 Co-Simulation, {size / 1e6:.1f} MB)")
+    return 0
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """Standalone entry point (``python -m drillstring.fmu_cli fmu export ...``)."""
+    parser = argparse.ArgumentParser(prog="drillstring")
+    add_subparser(parser.add_subparsers(dest="command", metavar="COMMAND"))
+    args = parser.parse_args(argv)
+    if getattr(args, "func", None) is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except (ValueError, OSError) as e:
+        print(f"drillstring: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
