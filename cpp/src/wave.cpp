@@ -73,17 +73,21 @@ DS_CLONES void uniform_nodes(double* __restrict A, double* __restrict B, double*
 }
 
 // The same with side friction uniform along the section (a constant inclination): the law's constants
-// are shared and the loop streams only the two wave buffers and the speeds.
+// are shared and the loop streams only the two wave buffers and the speeds. `Band` selects the law with
+// a transition band (ω_c > 0); without it the loop is shorter.
+template <bool Band>
 DS_CLONES void uniform_nodes_const_friction(double* __restrict A, double* __restrict B, double* __restrict w,
                                             double cs, double cd, double z, CoulombConstants k, std::size_t j0,
                                             std::size_t j1) {
     const double two_z = 2.0 * z;
     for (std::size_t j = j0; j < j1; ++j) {
         const double alpha = A[j], beta = B[j];
-        const double omega = coulomb_node_speed(alpha - beta, cs, cd, k, w[j]);
+        const double omega = Band ? coulomb_node_speed(alpha - beta, cs, cd, k, w[j])
+                                  : coulomb_node_speed_no_band(alpha - beta, cs, cd, k, w[j]);
+        const double push = two_z * omega;
         w[j] = omega;
-        A[j] = beta + two_z * omega;
-        B[j] = alpha - two_z * omega;
+        A[j] = beta + push;
+        B[j] = alpha - push;
     }
 }
 
@@ -110,8 +114,11 @@ void update_interior(const Grid& g, double* A, double* B, double* speed, double 
         const double M = 2.0 * s.impedance + g.node_viscous[j0];
         if (s.uniform_friction) {
             const double cs = g.node_static[j0], cd = g.node_dynamic[j0];
-            uniform_nodes_const_friction(A, B, speed, cs, cd, s.impedance, coulomb_constants(cs, cd, M, omega_c), j0,
-                                         j1);
+            const CoulombConstants law = coulomb_constants(cs, cd, M, omega_c);
+            if (omega_c > 0.0)
+                uniform_nodes_const_friction<true>(A, B, speed, cs, cd, s.impedance, law, j0, j1);
+            else
+                uniform_nodes_const_friction<false>(A, B, speed, cs, cd, s.impedance, law, j0, j1);
         } else {
             uniform_nodes(A, B, speed, g.node_static.data(), g.node_dynamic.data(), s.impedance, M, omega_c, j0, j1);
         }

@@ -109,4 +109,13 @@ inline double coulomb_node_speed(double R, double c_s, double c_d, const Coulomb
     return a > threshold ? std::copysign(u, R) : 0.0;
 }
 
+// The same for ω_c = 0 (no transition band): the band branch can never be taken, so it is left out of
+// the hot loop. Equal to coulomb_node_speed whenever k came from coulomb_constants(..., omega_c = 0).
+inline double coulomb_node_speed_no_band(double R, double c_s, double c_d, const CoulombConstants& k,
+                                         double omega_prev) {
+    const double a = std::abs(R);
+    const double threshold = (R * omega_prev > 0.0) ? k.slide_on : c_s;
+    return a > threshold ? std::copysign((a - c_d) * k.inv_m, R) : 0.0;
+}
+
 }  // namespace drillstring
