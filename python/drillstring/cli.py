@@ -21,7 +21,7 @@ from typing import List, Optional
 EXIT_USAGE = 2
 
 # Modules of other owners that may add subcommands; absent modules are skipped.
-PLUGIN_MODULES = ("drillstring.fmu_cli",)
+PLUGIN_MODULES = ("drillstring.fmu_cli", "drillstring.cosim_cli", "drillstring.map_cli")
 
 DESCRIPTION = """\
 Drill-string torsional dynamics: an exact wave solver (C++) for stick-slip studies.
