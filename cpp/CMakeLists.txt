@@ -8,7 +8,8 @@ add_library(drillstring_core STATIC
   src/simulator.cpp
   src/state.cpp
   src/run.cpp
-  src/modes.cpp)
+  src/modes.cpp
+  src/axial.cpp)
 target_include_directories(drillstring_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(drillstring_core PUBLIC Eigen3::Eigen)
 set_target_properties(drillstring_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -100,7 +100,7 @@ def test_case_runs_with_its_sections_and_profile(tmp_path):
     (lambda t: t.replace('"topdrive.mode" = 1', '"topdrive.moda" = 1'), r"topdrive\.moda.*topdrive\.mode"),
     (lambda t: t.replace('"topdrive.mode" = 1', '"topdrive.mode" = 7'), r"topdrive\.mode"),
     (lambda t: t.replace('"bit.weight_on_bit" = 20000.0', '"bit.weight_on_bit" = -1.0'), r"bit\.weight_on_bit"),
-    (lambda t: t.replace('"bit.weight_on_bit" = 20000.0', '"bit.weight" = 1.0'), r"unknown input 'bit\.weight'"),
+    (lambda t: t.replace('"bit.weight_on_bit" = 20000.0', '"bit.wob" = 1.0'), r"unknown input 'bit\.wob'"),
     (lambda t: t.replace("values = [0.0, 5.0]", "values = [0.0]"), r"topdrive\.speed_command"),
     (lambda t: t.replace("times = [0.0, 1.0]", "times = [1.0, 0.0]"), r"topdrive\.speed_command\.times"),
     (lambda t: t.replace("density = 7900.0", "colour = 1"), r"unknown key 'sections\[1\]\.colour'"),

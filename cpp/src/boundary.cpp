@@ -101,6 +101,7 @@ std::unique_ptr<BitLaw> make_bit_law(const Parameters& p) {
             return std::make_unique<VelocityWeakeningBit>(p.bit_radius, p.bit_static_friction_coefficient,
                                                           p.bit_coulomb_friction_coefficient, p.bit_friction_decay,
                                                           p.bit_viscous_damping);
+        case BitModel::Regenerative:  // per step from the axial solve (CapacityBit)
         case BitModel::None: break;
     }
     return std::make_unique<NoBit>();

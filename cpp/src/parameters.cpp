@@ -37,16 +37,22 @@ void validate_section(const Section& s, const std::string& prefix, bool allow_ze
                                                              num(s.outer_diameter) + "), got " + num(s.inner_diameter));
     require_finite_positive(s.density, prefix + ".density", false);
     require_finite_positive(s.shear_modulus, prefix + ".shear_modulus", false);
+    require_finite_positive(s.youngs_modulus, prefix + ".youngs_modulus", true);  // 0: material.youngs_modulus
 }
 
 std::vector<Section> Parameters::effective_sections() const {
-    if (!sections.empty()) return sections;
+    if (!sections.empty()) {
+        std::vector<Section> out = sections;
+        for (Section& s : out)
+            if (s.youngs_modulus == 0.0) s.youngs_modulus = material_youngs_modulus;
+        return out;
+    }
     std::vector<Section> out;
     out.push_back({"pipe", pipe_length, pipe_outer_diameter, pipe_inner_diameter, material_density,
-                   material_shear_modulus});
+                   material_shear_modulus, material_youngs_modulus});
     if (bha_length > 0.0)
         out.push_back({"bha", bha_length, bha_outer_diameter, bha_inner_diameter, material_density,
-                       material_shear_modulus});
+                       material_shear_modulus, material_youngs_modulus});
     return out;
 }
 
@@ -80,6 +86,8 @@ void validate(const Parameters& p) {
             throw ParameterError("mud.density", "must be below the density of " + prefix + " (" +
                                                     num(p.sections[i].density) + "), got " + num(p.mud_density));
     }
+    if (p.bit_model == static_cast<int>(BitModel::Regenerative) && p.axial_enabled == 0)
+        throw ParameterError("bit.model", "= 2 (regenerative) needs axial.enabled = 1");
     const auto& fp = p.side_friction_profile;
     if (!fp.empty()) {
         if (fp.static_torque.size() != fp.depth.size() || fp.dynamic_torque.size() != fp.depth.size())

@@ -12,11 +12,15 @@ namespace drillstring {
 
 Simulator::Simulator(Parameters p, double start_time)
     : params_(std::move(p)), grid_(build_grid(params_)), bit_law_(make_bit_law(params_)) {
+    if (params_.axial_enabled) agrid_ = build_axial_grid(params_, grid_.dt);
+    for (const Section& s : params_.effective_sections())
+        buoyed_weight_ += s.buoyed_weight_per_length(params_.mud_density) * std::cos(params_.well_inclination) * s.length;
     reset(start_time);
 }
 
 Simulator::Simulator(const Simulator& o)
-    : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_), waves_(o.waves_) {}
+    : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_), waves_(o.waves_),
+      agrid_(o.agrid_), awaves_(o.awaves_), buoyed_weight_(o.buoyed_weight_) {}
 
 Simulator& Simulator::operator=(const Simulator& o) {
     if (this != &o) {
@@ -41,6 +45,50 @@ void Simulator::reset(double start_time) {
     }
     waves_.assign(down, up);
     state_.speed.assign(grid_.nodes(), w0);
+    if (axial()) {
+        state_.axial = initial_axial_state(agrid_);
+        awaves_.assign(state_.axial.down, state_.axial.up);
+        state_.axial.down.clear();
+        state_.axial.up.clear();
+        if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
+            state_.axial.history_angle.push_back(0.0);  // the flat bottom the bit starts on
+            state_.axial.history_position.push_back(0.0);
+            state_.axial.history_first_step = 0;
+        }
+    }
+}
+
+void Simulator::step_axial() {
+    AxialState& a = state_.axial;
+    const std::size_t n = agrid_.segments;
+    const double dt = grid_.dt;
+    const double v_top_old = a.speed.front(), v_bit_old = a.speed.back();
+    double* A = awaves_.step_window_down();
+    double* B = awaves_.step_window_up();
+    const AxialEndResult top = solve_axial_top(params_, agrid_, state_.inputs, B[0], v_top_old);
+    DelayedPosition delayed{0.0, 0.0};
+    const bool regen = params_.bit_model == static_cast<int>(BitModel::Regenerative);
+    if (regen) {
+        // φ_b at the end of the step, predicted explicitly (the torsional bit node is solved after this).
+        const double phi_end = state_.bit_angle + dt * state_.speed.back();
+        delayed = delayed_position(a, phi_end, 2.0 * kPi / params_.bit_blades, dt, state_.step + 1);
+    }
+    const AxialBitResult bit = solve_axial_bit(params_, agrid_, A[n], v_bit_old, a.bit_position, delayed, dt);
+    update_axial_interior(agrid_, A, B, a.speed.data());
+    A[0] = top.outgoing;
+    B[n] = bit.end.outgoing;
+    awaves_.finish_step();
+    a.speed.front() = top.v;
+    a.speed.back() = bit.end.v;
+    a.top_position += 0.5 * dt * (v_top_old + top.v);
+    a.bit_position += 0.5 * dt * (v_bit_old + bit.end.v);
+    if (params_.bit_model == static_cast<int>(BitModel::VelocityWeakening)) a.bit_position = std::min(a.bit_position, 0.0);
+    a.hook_load = top.force;
+    a.bit_weight = bit.end.force;
+    a.depth_of_cut = bit.depth_of_cut;
+    a.cutting_delay = delayed.delay;
+    a.contact_force = bit.end.contact;
+    a.bit_torque_capacity = bit.torque_capacity;
 }
 
 void Simulator::set_inputs(const Inputs& in) {
@@ -57,7 +105,20 @@ void Simulator::step() {
     // Boundaries read the invariants arriving at them (B[0] at the top, A[N] at the bit); interior nodes
     // 1..N−1 never touch those slots, nor the ones the boundaries write (A[0], B[N]).
     const EndNodeResult top = solve_top(params_, grid_, s.inputs, B[0], w_top_old, s.top_wave_torque);
-    const EndNodeResult bit = solve_bit(params_, grid_, *bit_law_, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
+    EndNodeResult bit;
+    if (axial()) {
+        step_axial();
+        if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
+            const CapacityBit law(s.axial.bit_torque_capacity);
+            bit = solve_bit(params_, grid_, law, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
+        } else {
+            Inputs in = s.inputs;  // the bit law sees the weight on bit of the axial solve
+            in.weight_on_bit = s.axial.bit_weight;
+            bit = solve_bit(params_, grid_, *bit_law_, in, A[n], w_bit_old, s.bit_wave_torque);
+        }
+    } else {
+        bit = solve_bit(params_, grid_, *bit_law_, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
+    }
     // Interior: transport + node solve with side friction (wave.hpp).
     update_interior(grid_, A, B, s.speed.data(), params_.side_friction_transition_speed);
     A[0] = top.outgoing;
@@ -74,6 +135,9 @@ void Simulator::step() {
     s.top_angle += 0.5 * grid_.dt * (w_top_old + top.omega);
     s.bit_angle += 0.5 * grid_.dt * (w_bit_old + bit.omega);
     ++s.step;
+    if (axial() && params_.bit_model == static_cast<int>(BitModel::Regenerative))
+        record_bit_history(s.axial, s.bit_angle, s.axial.bit_position, 2.0 * kPi / params_.bit_blades, grid_.dt,
+                           params_.bit_history_duration, s.step);
 }
 
 void Simulator::step(std::int64_t count) {
@@ -128,6 +192,23 @@ Outputs Simulator::outputs() const {
     o.side_friction_torque = friction;
     o.string_stuck_fraction = static_cast<double>(stuck) / static_cast<double>(n + 1);
     o.string_energy = energy;
+    if (axial()) {
+        const AxialState& a = s.axial;
+        o.bit_weight = a.bit_weight;
+        o.hook_load = a.hook_load;
+        o.bit_depth_of_cut = a.depth_of_cut;
+        o.bit_rate_of_penetration = a.speed.back();
+        o.bit_depth = a.bit_position;
+        o.bit_cutting_delay = a.cutting_delay;
+        double e = 0.0;
+        for (std::size_t j = 0; j < agrid_.segments; ++j)
+            e += (awaves_.down(j) * awaves_.down(j) + awaves_.up(j) * awaves_.up(j)) / (4.0 * agrid_.seg_impedance[j]);
+        o.axial_energy = e * grid_.dt;
+    } else {
+        // Torsional only: the quasi-static axial picture (the string hangs still, the bit holds the input WOB).
+        o.bit_weight = params_.bit_model == static_cast<int>(BitModel::VelocityWeakening) ? s.inputs.weight_on_bit : 0.0;
+        o.hook_load = buoyed_weight_ - o.bit_weight;
+    }
     return o;
 }
 
@@ -146,13 +227,18 @@ Profile Simulator::profile() const {
 std::uint64_t Simulator::grid_key() const {
     std::uint64_t bits = 0;
     std::memcpy(&bits, &grid_.dt, sizeof bits);
-    return bits ^ (static_cast<std::uint64_t>(grid_.segments) * 0x9e3779b97f4a7c15ull);
+    return bits ^ (static_cast<std::uint64_t>(grid_.segments) * 0x9e3779b97f4a7c15ull) ^
+           (static_cast<std::uint64_t>(agrid_.segments) * 0xc2b2ae3d27d4eb4full);
 }
 
 State Simulator::state() const {
     State s = state_;
     s.down = waves_.down_vector();
     s.up = waves_.up_vector();
+    if (axial()) {
+        s.axial.down = awaves_.down_vector();
+        s.axial.up = awaves_.up_vector();
+    }
     return s;
 }
 
@@ -163,10 +249,24 @@ void Simulator::set_state(const State& s) {
     for (const auto* v : {&s.down, &s.up, &s.speed})
         for (double x : *v)
             if (!std::isfinite(x)) throw StateError("state holds a non-finite value");
+    const AxialState& a = s.axial;
+    const std::size_t na = axial() ? agrid_.segments : 0, nna = axial() ? agrid_.nodes() : 0;
+    if (a.down.size() != na || a.up.size() != na || a.speed.size() != nna)
+        throw StateError("state belongs to an axial grid of another size");
+    if (a.history_angle.size() != a.history_position.size())
+        throw StateError("state holds bit histories of different lengths");
+    for (const auto* v : {&a.down, &a.up, &a.speed})
+        for (double x : *v)
+            if (!std::isfinite(x)) throw StateError("state holds a non-finite value");
     state_ = s;
     waves_.assign(s.down, s.up);
     state_.down.clear();
     state_.up.clear();
+    if (axial()) {
+        awaves_.assign(a.down, a.up);
+        state_.axial.down.clear();
+        state_.axial.up.clear();
+    }
 }
 
 std::vector<std::uint8_t> Simulator::serialize_state() const { return serialize(state(), grid_key()); }

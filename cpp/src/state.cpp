@@ -1,6 +1,7 @@
 #include "drillstring/state.hpp"
 
 #include <cstring>
+#include <deque>
 #include <string>
 
 #include "drillstring/errors.hpp"
@@ -36,6 +37,10 @@ struct Writer {
         u64(v.size());
         for (double x : v) f64(x);
     }
+    void deq(const std::deque<double>& v) {
+        u64(v.size());
+        for (double x : v) f64(x);
+    }
 };
 
 struct Reader {
@@ -62,6 +67,10 @@ struct Reader {
         for (auto& x : v) x = f64();
         return v;
     }
+    std::deque<double> deq() {
+        const std::vector<double> v = vec();
+        return {v.begin(), v.end()};
+    }
 };
 
 }  // namespace
@@ -72,7 +81,9 @@ bool State::operator==(const State& o) const {
            top_torque == o.top_torque && bit_torque == o.bit_torque && top_angle == o.top_angle &&
            bit_angle == o.bit_angle && top_side_friction == o.top_side_friction &&
            bit_side_friction == o.bit_side_friction && inputs.motor_torque == o.inputs.motor_torque &&
-           inputs.speed_command == o.inputs.speed_command && inputs.weight_on_bit == o.inputs.weight_on_bit;
+           inputs.speed_command == o.inputs.speed_command && inputs.weight_on_bit == o.inputs.weight_on_bit &&
+           inputs.hoist_velocity == o.inputs.hoist_velocity && inputs.hook_force == o.inputs.hook_force &&
+           axial == o.axial;
 }
 
 std::vector<std::uint8_t> serialize(const State& s, std::uint64_t grid_key) {
@@ -87,8 +98,19 @@ std::vector<std::uint8_t> serialize(const State& s, std::uint64_t grid_key) {
     w.vec(s.speed);
     for (double x : {s.top_wave_torque, s.bit_wave_torque, s.top_torque, s.bit_torque, s.top_angle, s.bit_angle,
                      s.top_side_friction, s.bit_side_friction,
-                     s.inputs.motor_torque, s.inputs.speed_command, s.inputs.weight_on_bit})
+                     s.inputs.motor_torque, s.inputs.speed_command, s.inputs.weight_on_bit,
+                     s.inputs.hoist_velocity, s.inputs.hook_force})
         w.f64(x);
+    const AxialState& a = s.axial;
+    w.vec(a.down);
+    w.vec(a.up);
+    w.vec(a.speed);
+    for (double x : {a.bit_position, a.top_position, a.hook_load, a.bit_weight, a.depth_of_cut, a.cutting_delay,
+                     a.contact_force, a.bit_torque_capacity})
+        w.f64(x);
+    w.deq(a.history_angle);
+    w.deq(a.history_position);
+    w.u64(static_cast<std::uint64_t>(a.history_first_step));
     return std::move(w.out);
 }
 
@@ -118,6 +140,20 @@ State deserialize(const std::uint8_t* data, std::size_t size, std::uint64_t grid
     s.inputs.motor_torque = r.f64();
     s.inputs.speed_command = r.f64();
     s.inputs.weight_on_bit = r.f64();
+    s.inputs.hoist_velocity = r.f64();
+    s.inputs.hook_force = r.f64();
+    AxialState& a = s.axial;
+    a.down = r.vec();
+    a.up = r.vec();
+    a.speed = r.vec();
+    for (double* x : {&a.bit_position, &a.top_position, &a.hook_load, &a.bit_weight, &a.depth_of_cut,
+                      &a.cutting_delay, &a.contact_force, &a.bit_torque_capacity})
+        *x = r.f64();
+    a.history_angle = r.deq();
+    a.history_position = r.deq();
+    a.history_first_step = static_cast<std::int64_t>(r.u64());
+    if (a.history_angle.size() != a.history_position.size())
+        throw StateError("serialised state has bit histories of different lengths");
     if (r.left != 0) throw StateError("serialised state has trailing bytes");
     return s;
 }

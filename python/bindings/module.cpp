@@ -70,9 +70,10 @@ Section section_from_dict(const py::dict& d, std::size_t index, const Parameters
         else if (key == "inner_diameter") s.inner_diameter = x;
         else if (key == "density") s.density = x;
         else if (key == "shear_modulus") s.shear_modulus = x;
+        else if (key == "youngs_modulus") s.youngs_modulus = x;
         else
             throw py::value_error(prefix + ": unknown key '" + key +
-                                  "' (allowed: name, length, outer_diameter, inner_diameter, density, shear_modulus)");
+                                  "' (allowed: name, length, outer_diameter, inner_diameter, density, shear_modulus, youngs_modulus)");
     }
     return s;
 }
@@ -211,6 +212,28 @@ public:
         }
         d["sections"] = secs;
         d["total_static_capacity"] = g.total_static_capacity();
+        if (sim_.axial()) {  // the axial characteristic grid (axial.enabled = 1), same dt
+            const AxialGrid& ag = sim_.axial_grid();
+            py::dict a;
+            a["segments"] = ag.segments;
+            a["depth"] = to_array(ag.node_depth);
+            a["node_weight"] = to_array(ag.node_weight);
+            a["segment_impedance"] = to_array(ag.seg_impedance);
+            a["total_weight"] = ag.total_weight;
+            py::list asecs;
+            for (const AxialSectionSpan& span : ag.sections) {
+                py::dict sd;
+                sd["first_segment"] = span.first_segment;
+                sd["cells"] = span.cells;
+                sd["impedance"] = span.impedance;
+                sd["cell_length"] = span.cell_length;
+                sd["grid_travel_time"] = span.grid_travel_time;
+                sd["travel_time"] = span.exact_travel_time;
+                asecs.append(sd);
+            }
+            a["sections"] = asecs;
+            d["axial"] = a;
+        }
         return d;
     }
 

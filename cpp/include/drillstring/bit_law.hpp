@@ -58,6 +58,24 @@ private:
     double r_, mu_s_, mu_c_, gamma_, c_b_;
 };
 
+// The torsional side of the regenerative bit (bit.model 2) for one step: T_b = C·sgn ω with the capacity
+// C = ½a²ε·d + ½μγa·W_f from the axial solve of the same step; set-valued at ω = 0 (|T_b| ≤ C).
+class CapacityBit final : public BitLaw {
+public:
+    explicit CapacityBit(double capacity) : c_(capacity) {}
+    double viscous() const override { return 0.0; }
+    double static_capacity(const Inputs&) const override { return c_; }
+    double sliding_torque(double, const Inputs&, double& slope) const override {
+        slope = 0.0;
+        return c_;
+    }
+    double sliding_floor(const Inputs&) const override { return c_; }
+    double sliding_at_zero(const Inputs&) const override { return c_; }
+
+private:
+    double c_;
+};
+
 std::unique_ptr<BitLaw> make_bit_law(const Parameters& p);
 
 }  // namespace drillstring

@@ -8,6 +8,8 @@ struct Inputs {
     double motor_torque = 0.0;   // N·m, topdrive.motor_torque (mode 0)
     double speed_command = 0.0;  // rad/s, topdrive.speed_command (modes 1, 2)
     double weight_on_bit = 0.0;  // N, bit.weight_on_bit (bit.model 1)
+    double hoist_velocity = 0.0;  // m/s, hoist.velocity: block velocity, downward positive (axial.top_mode 0)
+    double hook_force = 0.0;      // N, hook.force: force the hook holds the string with (axial.top_mode 1)
 };
 
 // Throws ParameterError for NaN/infinite inputs or a negative weight on bit.
@@ -25,6 +27,13 @@ struct Outputs {
     double string_stuck_fraction = 0.0;  // 1, fraction of nodes stuck (ω = 0)
     double bit_stuck = 0.0;        // 1 when the bit is stuck, else 0
     double string_energy = 0.0;    // J, wave energy + lumped kinetic energies
+    double bit_weight = 0.0;       // N, axial force of the rock on the bit (weight on bit)
+    double hook_load = 0.0;        // N, tension at the hook
+    double bit_depth_of_cut = 0.0;  // m
+    double bit_rate_of_penetration = 0.0;  // m/s, axial bit velocity
+    double bit_depth = 0.0;        // m, bit displacement from the start
+    double bit_cutting_delay = 0.0;  // s, t_N
+    double axial_energy = 0.0;     // J, axial wave energy (elastic + kinetic)
 };
 
 }  // namespace drillstring

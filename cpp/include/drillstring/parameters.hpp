@@ -17,6 +17,12 @@ enum class TopDriveMode : int {
 enum class BitModel : int {
     None = 0,               // bit off bottom: no bit torque
     VelocityWeakening = 1,  // seed 002: T = c_b ω + W R_b μ_b(ω) sgn ω
+    Regenerative = 2,       // seed 000: Detournay–Defourny depth of cut, Richard–Germay–Detournay forces
+};
+
+enum class AxialTopMode : int {
+    HoistVelocity = 0,  // block velocity hoist.velocity prescribed (downward positive)
+    HookForce = 1,      // hook force hook.force prescribed
 };
 
 // Side friction given directly as torque per metre along measured depth (static F_c, dynamic F_d),
@@ -42,6 +48,7 @@ struct Parameters {
     double bha_inner_diameter = 0.0714;   // m
     double material_density = 7850.0;     // kg/m³
     double material_shear_modulus = 79.3e9;  // Pa
+    double material_youngs_modulus = 210e9;  // Pa, steel (axial waves)
     // Bit end
     double bit_inertia = 0.0;  // kg·m², lumped at the bit, 0 = free end
     // Side friction
@@ -58,6 +65,19 @@ struct Parameters {
     double bit_coulomb_friction_coefficient = 0.5;
     double bit_friction_decay = 0.9;  // s/rad, γ_b/v_f
     double bit_viscous_damping = 0.03;  // N·m·s/rad
+    // Regenerative bit (bit.model 2), Richard, Germay & Detournay (2007) notation: a = bit.radius
+    int bit_blades = 4;                    // N
+    double bit_specific_energy = 60e6;     // ε, Pa
+    double bit_cutter_ratio = 0.6;         // ζ
+    double bit_contact_strength = 60e6;    // σ, Pa
+    double bit_wearflat_length = 1.2e-3;   // l, m
+    double bit_contact_friction = 0.6;     // μ
+    double bit_geometry_factor = 1.0;      // γ
+    double bit_history_duration = 60.0;    // s, longest delay the bit history holds
+    // Axial dynamics
+    int axial_enabled = 0;
+    int axial_top_mode = static_cast<int>(AxialTopMode::HoistVelocity);
+    double damping_axial_viscous = 0.0;  // 1/s, k_a
     // Solver and initial condition
     double solver_cell_length = 10.0;  // m
     double initial_speed = 0.0;        // rad/s

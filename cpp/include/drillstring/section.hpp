@@ -1,6 +1,6 @@
 // One pipe section (drill pipe, heavy-weight pipe, collars, ...) and the torsional quantities derived
 // from it: polar moment J = π/32·(OD⁴ − ID⁴), wave speed c = sqrt(G/ρ), impedance ζ = J·sqrt(G·ρ),
-// one-way travel time T = L/c.
+// one-way travel time T = L/c; and the axial ones (Young's modulus E).
 #pragma once
 #include <cmath>
 #include <string>
@@ -17,6 +17,7 @@ struct Section {
     double inner_diameter = 0.0;  // m
     double density = 7850.0;      // kg/m³
     double shear_modulus = 79.3e9;  // Pa
+    double youngs_modulus = 0.0;    // Pa (axial waves); 0 = material.youngs_modulus
 
     double polar_moment() const {
         const double o2 = outer_diameter * outer_diameter, i2 = inner_diameter * inner_diameter;
@@ -28,6 +29,10 @@ struct Section {
     double wave_speed() const { return std::sqrt(shear_modulus / density); }
     double impedance() const { return polar_moment() * std::sqrt(shear_modulus * density); }
     double travel_time() const { return length / wave_speed(); }
+    // Axial: wave speed sqrt(E/ρ), impedance A·sqrt(E·ρ) [N·s/m], travel time L/c_a.
+    double axial_wave_speed() const { return std::sqrt(youngs_modulus / density); }
+    double axial_impedance() const { return area() * std::sqrt(youngs_modulus * density); }
+    double axial_travel_time() const { return length / axial_wave_speed(); }
     // Buoyed weight per metre in mud of density `mud_density`.
     double buoyed_weight_per_length(double mud_density) const {
         return (density - mud_density) * kGravity * area();

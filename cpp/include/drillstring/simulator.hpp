@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "axial.hpp"
 #include "bit_law.hpp"
 #include "grid.hpp"
 #include "io_types.hpp"
@@ -32,6 +33,8 @@ public:
 
     const Parameters& parameters() const { return params_; }
     const Grid& grid() const { return grid_; }
+    const AxialGrid& axial_grid() const { return agrid_; }  // empty (0 segments) when axial.enabled = 0
+    bool axial() const { return params_.axial_enabled != 0; }
     double dt() const { return grid_.dt; }
 
     void reset(double start_time);  // the initial state of initial.speed, inputs kept
@@ -62,6 +65,10 @@ private:
     std::unique_ptr<BitLaw> bit_law_;
     State state_;      // everything but the waves, which live in waves_
     WaveStore waves_;  // α, β per segment, updated in place
+    AxialGrid agrid_;   // axial.enabled = 1: the axial characteristic grid (same dt)
+    WaveStore awaves_;  // axial α, β
+    double buoyed_weight_ = 0.0;  // axial component of the string's buoyed weight, N
+    void step_axial();  // the axial half of step(): waves, top, bit (before the torsional bit node)
 };
 
 }  // namespace drillstring

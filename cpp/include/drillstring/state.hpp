@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "axial.hpp"
 #include "io_types.hpp"
 
 namespace drillstring {
@@ -21,11 +22,12 @@ struct State {
     double top_angle = 0.0, bit_angle = 0.0;  // rad
     double top_side_friction = 0.0, bit_side_friction = 0.0;  // end-node side-friction reactions, N·m
     Inputs inputs;                 // held inputs
+    AxialState axial;              // axial waves and bit history (empty when axial.enabled = 0)
 
     bool operator==(const State& o) const;
 };
 
-inline constexpr std::uint32_t kStateFormatVersion = 1;
+inline constexpr std::uint32_t kStateFormatVersion = 2;
 
 // `grid_key` identifies the grid the state belongs to (node count and time step); restoring into a
 // simulator with another grid is refused with StateError.
