@@ -96,34 +96,33 @@ void Simulator::set_inputs(const Inputs& in) {
     state_.inputs = in;
 }
 
-void Simulator::step() {
+EndNodeResult Simulator::solve_top_node(const double* B) const {
+    return solve_top(params_, grid_, state_.inputs, B[0], state_.speed.front(), state_.top_wave_torque);
+}
+
+EndNodeResult Simulator::solve_bit_node(const double* A) const {
+    const State& s = state_;
     const std::size_t n = grid_.segments;
-    State& s = state_;
-    const double w_top_old = s.speed.front(), w_bit_old = s.speed.back();
-    double* A = waves_.step_window_down();
-    double* B = waves_.step_window_up();
-    // Boundaries read the invariants arriving at them (B[0] at the top, A[N] at the bit); interior nodes
-    // 1..N−1 never touch those slots, nor the ones the boundaries write (A[0], B[N]).
-    const EndNodeResult top = solve_top(params_, grid_, s.inputs, B[0], w_top_old, s.top_wave_torque);
-    EndNodeResult bit;
+    const double w_bit_old = s.speed.back();
     if (axial()) {
-        step_axial();
         if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
             const CapacityBit law(s.axial.bit_torque_capacity);
-            bit = solve_bit(params_, grid_, law, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
-        } else {
-            Inputs in = s.inputs;  // the bit law sees the weight on bit of the axial solve
-            in.weight_on_bit = s.axial.bit_weight;
-            bit = solve_bit(params_, grid_, *bit_law_, in, A[n], w_bit_old, s.bit_wave_torque);
+            return solve_bit(params_, grid_, law, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
         }
-    } else {
-        bit = solve_bit(params_, grid_, *bit_law_, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
+        Inputs in = s.inputs;  // the bit law sees the weight on bit of the axial solve
+        in.weight_on_bit = s.axial.bit_weight;
+        return solve_bit(params_, grid_, *bit_law_, in, A[n], w_bit_old, s.bit_wave_torque);
     }
-    // Interior: transport + node solve with side friction (wave.hpp).
-    update_interior(grid_, A, B, s.speed.data(), params_.side_friction_transition_speed);
+    return solve_bit(params_, grid_, *bit_law_, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
+}
+
+// The end nodes' results become the state: their outgoing invariants, speeds, torques and angles; one
+// step more. Interior nodes never read what this writes (A[0], B[N], the end speeds).
+void Simulator::commit_ends(const EndNodeResult& top, const EndNodeResult& bit, double* A, double* B) {
+    State& s = state_;
+    const double w_top_old = s.speed.front(), w_bit_old = s.speed.back();
     A[0] = top.outgoing;
-    B[n] = bit.outgoing;
-    waves_.finish_step();
+    B[grid_.segments] = bit.outgoing;
     s.speed.front() = top.omega;
     s.speed.back() = bit.omega;
     s.top_wave_torque = top.wave_torque;
@@ -135,13 +134,70 @@ void Simulator::step() {
     s.top_angle += 0.5 * grid_.dt * (w_top_old + top.omega);
     s.bit_angle += 0.5 * grid_.dt * (w_bit_old + bit.omega);
     ++s.step;
+}
+
+void Simulator::step() {
+    State& s = state_;
+    double* A = waves_.step_window_down();
+    double* B = waves_.step_window_up();
+    // Boundaries read the invariants arriving at them (B[0] at the top, A[N] at the bit); interior nodes
+    // 1..N−1 never touch those slots, nor the ones the boundaries write (A[0], B[N]).
+    const EndNodeResult top = solve_top_node(B);
+    if (axial()) step_axial();
+    const EndNodeResult bit = solve_bit_node(A);
+    // Interior: transport + node solve with side friction (wave.hpp).
+    update_interior(grid_, A, B, s.speed.data(), params_.side_friction_transition_speed);
+    commit_ends(top, bit, A, B);
+    waves_.finish_step();
     if (axial() && params_.bit_model == static_cast<int>(BitModel::Regenerative))
         record_bit_history(s.axial, s.bit_angle, s.axial.bit_position, 2.0 * kPi / params_.bit_blades, grid_.dt,
                            params_.bit_history_duration, s.step);
 }
 
+void Simulator::step_pair() {
+    // Step n runs one chunk ahead of step n+1 along the string: node j at step n+1 needs nodes j−1, j, j+1
+    // at step n (through A1[j] = A0[j−1], B1[j] = B0[j+1] and the speed w[j]), and step n+1 at node j
+    // overwrites A0[j−1] and B0[j+1], which step n no longer needs once it has passed node j+1.
+    constexpr std::size_t kChunk = 256;  // nodes; two chunks of the three arrays stay in L1
+    const std::size_t n = grid_.segments;
+    const double wc = params_.side_friction_transition_speed;
+    double* speed = state_.speed.data();
+    waves_.reserve_steps(2);
+    double* A0 = waves_.step_window_down();
+    double* B0 = waves_.step_window_up();
+    double* A1 = A0 - 1;
+    double* B1 = B0 + 1;
+    // Step n: its ends read only what arrives at them, so they go first.
+    const EndNodeResult top0 = solve_top_node(B0), bit0 = solve_bit_node(A0);
+    std::size_t done0 = 1;  // interior of step n done for nodes [1, done0)
+    auto advance0 = [&](std::size_t upto) {
+        upto = std::min(upto, n);
+        if (done0 < upto) update_interior_range(grid_, A0, B0, speed, wc, done0, upto);
+        done0 = std::max(done0, upto);
+    };
+    advance0(1 + kChunk);
+    commit_ends(top0, bit0, A0, B0);
+    waves_.finish_step();
+    // Step n+1: its top needs B1[0] = B0[1], written by node 1 of step n; its bit needs A1[N] = A0[N−1],
+    // written by node N−1 of step n.
+    const EndNodeResult top1 = solve_top_node(B1);
+    for (std::size_t s = 1; s < n; s += kChunk) {
+        advance0(s + 2 * kChunk);
+        update_interior_range(grid_, A1, B1, speed, wc, s, std::min(s + kChunk, n));
+    }
+    advance0(n);
+    const EndNodeResult bit1 = solve_bit_node(A1);
+    commit_ends(top1, bit1, A1, B1);
+    waves_.finish_step();
+}
+
 void Simulator::step(std::int64_t count) {
-    for (std::int64_t i = 0; i < count; ++i) step();
+    // Pairs of steps in one sweep where nothing couples the steps but the waves: torsional only.
+    const bool pairs = !axial() && grid_.segments >= 2;
+    std::int64_t i = 0;
+    if (pairs)
+        for (; i + 2 <= count; i += 2) step_pair();
+    for (; i < count; ++i) step();
 }
 
 std::int64_t Simulator::advance_to(double t) {

@@ -50,6 +50,17 @@ double* WaveStore::step_window_up() {
     }
     return b_.data() + bo_;
 }
+void WaveStore::reserve_steps(std::size_t steps) {
+    if (ao_ < steps) {
+        std::memmove(a_.data() + slack_, a_.data() + ao_, n_ * sizeof(double));
+        ao_ = slack_;
+    }
+    if (bo_ + n_ + steps > b_.size()) {
+        std::memmove(b_.data(), b_.data() + bo_, n_ * sizeof(double));
+        bo_ = 0;
+    }
+}
+
 void WaveStore::finish_step() {
     --ao_;
     ++bo_;
@@ -106,14 +117,20 @@ void joint_node(const Grid& g, double* A, double* B, double* w, std::size_t j, d
 }  // namespace
 
 void update_interior(const Grid& g, double* A, double* B, double* speed, double omega_c) {
+    update_interior_range(g, A, B, speed, omega_c, 1, g.segments);
+}
+
+void update_interior_range(const Grid& g, double* A, double* B, double* speed, double omega_c, std::size_t lo,
+                           std::size_t hi) {
     for (std::size_t k = 0; k < g.sections.size(); ++k) {
         const SectionSpan& s = g.sections[k];
-        if (k > 0) joint_node(g, A, B, speed, s.first_segment, omega_c);
-        const std::size_t j0 = s.first_segment + 1, j1 = s.first_segment + s.cells;
+        const std::size_t joint = s.first_segment;
+        if (k > 0 && joint >= lo && joint < hi) joint_node(g, A, B, speed, joint, omega_c);
+        const std::size_t j0 = std::max(lo, s.first_segment + 1), j1 = std::min(hi, s.first_segment + s.cells);
         if (j0 >= j1) continue;
-        const double M = 2.0 * s.impedance + g.node_viscous[j0];
+        const double M = 2.0 * s.impedance + g.node_viscous[s.first_segment + 1];
         if (s.uniform_friction) {
-            const double cs = g.node_static[j0], cd = g.node_dynamic[j0];
+            const double cs = g.node_static[s.first_segment + 1], cd = g.node_dynamic[s.first_segment + 1];
             const CoulombConstants law = coulomb_constants(cs, cd, M, omega_c);
             if (omega_c > 0.0)
                 uniform_nodes_const_friction<true>(A, B, speed, cs, cd, s.impedance, law, j0, j1);

@@ -1,4 +1,4 @@
-add_executable(core_tests main.cpp test_waves.cpp test_friction.cpp test_contract.cpp test_axial.cpp)
+add_executable(core_tests main.cpp test_waves.cpp test_friction.cpp test_contract.cpp test_axial.cpp test_blocking.cpp)
 target_link_libraries(core_tests PRIVATE drillstring_core)
 set(_core_cases
   travel_time_is_exact_to_one_step reflection_and_transmission_at_impedance_jump
@@ -7,7 +7,7 @@ set(_core_cases
   torque_below_breakaway_stops_the_string_exactly torque_above_breakaway_turns_the_bit
   variable_table_names_are_unique_and_accessible invalid_parameters_name_the_parameter
   serialised_state_restores_bit_for_bit time_is_start_plus_steps_times_dt
-  transfer_matrix_matches_closed_form_for_one_section
+  transfer_matrix_matches_closed_form_for_one_section paired_steps_equal_single_steps_bit_for_bit
   axial_travel_time_is_exact_to_half_a_step_per_section axial_reflection_and_transmission_at_impedance_jump
   static_hook_load_is_buoyed_weight_minus_weight_on_bit axial_state_round_trips_through_serialisation)
 foreach(case IN LISTS _core_cases)

@@ -13,6 +13,7 @@
 #include "io_types.hpp"
 #include "parameters.hpp"
 #include "state.hpp"
+#include "boundary.hpp"
 #include "wave.hpp"
 
 namespace drillstring {
@@ -69,6 +70,13 @@ private:
     WaveStore awaves_;  // axial α, β
     double buoyed_weight_ = 0.0;  // axial component of the string's buoyed weight, N
     void step_axial();  // the axial half of step(): waves, top, bit (before the torsional bit node)
+    // Pieces of a torsional step, shared by step() and step_pair().
+    EndNodeResult solve_top_node(const double* B) const;
+    EndNodeResult solve_bit_node(const double* A) const;
+    void commit_ends(const EndNodeResult& top, const EndNodeResult& bit, double* A, double* B);
+    // Two steps in one sweep over the string (torsional only, inputs held): bit-identical to two step()
+    // calls, with half the memory traffic once the arrays leave the L1 cache.
+    void step_pair();
 };
 
 }  // namespace drillstring

@@ -31,6 +31,9 @@ public:
     double* step_window_down();
     double* step_window_up();
     void finish_step();  // moves the windows: the step's outputs become the state
+    // Makes room for `steps` consecutive steps without moving the windows in between: the windows of
+    // step k are then step_window_down() − k and step_window_up() + k.
+    void reserve_steps(std::size_t steps);
 
 private:
     std::vector<double> a_, b_;
@@ -39,5 +42,9 @@ private:
 
 // Updates all interior nodes 1..N−1 (section joints included) in place.
 void update_interior(const Grid& g, double* A, double* B, double* speed, double omega_c);
+// The same restricted to nodes [j0, j1) (1 ≤ j0, j1 ≤ N): node updates are independent within a step,
+// so a step may be done in pieces, in any order of pieces.
+void update_interior_range(const Grid& g, double* A, double* B, double* speed, double omega_c, std::size_t j0,
+                           std::size_t j1);
 
 }  // namespace drillstring
