@@ -90,10 +90,25 @@ RunResult run(Simulator& sim, const RunSpec& spec, const std::function<bool(doub
     const std::int64_t first_step = sim.step_count();
     std::int64_t report_every = std::max<std::int64_t>(1, (last_step - first_step) / 100);
     bool stopped = false;
+    // The next step at which a profile is due (or the end), so held inputs can be stepped in blocks.
+    auto next_profile_step = [&]() -> std::int64_t {
+        if (next_profile >= profile_targets.size()) return last_step;
+        return static_cast<std::int64_t>(std::floor((profile_targets[next_profile] - t0) / dt + 1e-9));
+    };
     auto advance = [&](std::int64_t target) {
         while (!stopped && sim.step_count() < target) {
-            if (!constant_inputs) apply_inputs(t0 + static_cast<double>(sim.step_count() + 1) * dt);
-            sim.step();
+            if (constant_inputs) {
+                // Up to the next progress report or profile, in one call: Simulator::step(n) sweeps the
+                // string once for two steps.
+                const std::int64_t done = sim.step_count() - first_step;
+                const std::int64_t report = sim.step_count() + (report_every - done % report_every);
+                const std::int64_t until =
+                    std::max(sim.step_count() + 1, std::min({target, report, next_profile_step()}));
+                sim.step(until - sim.step_count());
+            } else {
+                apply_inputs(t0 + static_cast<double>(sim.step_count() + 1) * dt);
+                sim.step();
+            }
             take_profiles();
             if (progress && (sim.step_count() - first_step) % report_every == 0)
                 stopped = !progress(static_cast<double>(sim.step_count() - first_step) /
