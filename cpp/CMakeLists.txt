@@ -9,6 +9,7 @@ add_library(drillstring_core STATIC
   src/state.cpp
   src/run.cpp
   src/modes.cpp
+  src/controllers.cpp
   src/axial.cpp)
 target_include_directories(drillstring_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(drillstring_core PUBLIC Eigen3::Eigen)

@@ -52,7 +52,9 @@ add_library(drillstring_fmu_common STATIC
   src/instance.cpp
   src/case_file.cpp
   src/model_info.cpp
-  src/glue.cpp)
+  src/glue.cpp
+  src/controller_instance.cpp
+  src/controller_model_info.cpp)
 target_include_directories(drillstring_fmu_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(drillstring_fmu_common PUBLIC drillstring_core)
 set_target_properties(drillstring_fmu_common PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -61,7 +63,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 # modelDescription.xml generator: links the same variable table and FMU additions as the binaries.
-add_executable(drillstring_fmu_generator generator/generate_model_description.cpp src/model_info.cpp)
+add_executable(drillstring_fmu_generator generator/generate_model_description.cpp src/model_info.cpp
+  src/controller_model_info.cpp)
 target_include_directories(drillstring_fmu_generator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(drillstring_fmu_generator PRIVATE drillstring_core)
 
@@ -74,6 +77,9 @@ function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM GLUE_SOURCE)
   add_library(${_target} MODULE ${GLUE_SOURCE})
   target_include_directories(${_target} PRIVATE ${_fmi_dir})
   target_link_libraries(${_target} PRIVATE drillstring_fmu_common)
+  # The FMI glue is generic over the model instance (src/model.hpp): DS_FMU_MODEL_<MODEL> picks it.
+  string(TOUPPER "${MODEL}" _model_upper)
+  target_compile_definitions(${_target} PRIVATE DS_FMU_MODEL_${_model_upper})
   set_target_properties(${_target} PROPERTIES
     OUTPUT_NAME ${MODEL}
     PREFIX ""
@@ -116,7 +122,9 @@ endfunction()
 
 drillstring_add_fmu(DrillString 2 ${_fmi2_platform} src/fmi2_functions.cpp)
 drillstring_add_fmu(DrillString 3 ${_fmi3_platform} src/fmi3_functions.cpp)
-# A second model (TopDriveController, a later issue) is one more pair of drillstring_add_fmu calls.
+# The top-drive controllers (drillstring/controllers.hpp) over the same glue (src/controller_instance.*).
+drillstring_add_fmu(TopDriveController 2 ${_fmi2_platform} src/fmi2_functions.cpp)
+drillstring_add_fmu(TopDriveController 3 ${_fmi3_platform} src/fmi3_functions.cpp)
 
 add_custom_target(drillstring_fmus ALL DEPENDS ${DRILLSTRING_FMU_FILES})
 

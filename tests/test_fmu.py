@@ -242,7 +242,8 @@ def test_model_description_is_the_variable_table(unpacked, version):
 
 def test_both_versions_share_the_token_and_the_api_exports_both(unpacked, fmu_files, tmp_path):
     assert unpacked[2][1].guid == unpacked[3][1].guid
-    assert set(dfmu.available()) == {("DrillString", 2), ("DrillString", 3)}
+    assert set(dfmu.available()) == {("DrillString", 2), ("DrillString", 3), ("TopDriveController", 2),
+                                     ("TopDriveController", 3)}
     assert "<fmiModelDescription" in dfmu.model_description(3)
     target = dfmu.export(tmp_path, fmi_version=3)  # a directory: <dir>/DrillString.fmu
     assert target == tmp_path / "DrillString.fmu"
@@ -252,7 +253,7 @@ def test_both_versions_share_the_token_and_the_api_exports_both(unpacked, fmu_fi
     with pytest.raises(ValueError, match="fmi_version"):
         dfmu.export(tmp_path / "x.fmu", fmi_version=1)
     with pytest.raises(ValueError, match="unknown model"):
-        dfmu.export(tmp_path / "x.fmu", model="TopDriveController")
+        dfmu.export(tmp_path / "x.fmu", model="NoSuchModel")
 
 
 def test_cli_exports_an_fmu_that_validates(tmp_path):

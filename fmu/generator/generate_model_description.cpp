@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "controller_instance.hpp"
+#include "drillstring/controllers.hpp"
 #include "drillstring/variables.hpp"
 #include "model_info.hpp"
 
@@ -63,6 +65,7 @@ const std::map<std::string, Dimension>& symbols() {
         Dimension watt = joule;
         watt.s -= 1;
         t["W"] = watt;
+        t["Hz"].s = -1;
         return t;
     }();
     return table;
@@ -239,11 +242,75 @@ std::vector<Row> rows(int fmi) {
     return out;
 }
 
+// The TopDriveController's variables (drillstring/controllers.hpp), value reference = index + 1.
+std::vector<Row> controller_rows(int fmi) {
+    std::vector<Row> out;
+    if (fmi == 3) {
+        Row t;
+        t.vr = fmu::kTimeValueReference;
+        t.output_like = t.initial_unknown = false;
+        t.element = "    <Float64" + attr("name", "time") + attr("valueReference", "0") +
+                    attr("causality", "independent") + attr("variability", "continuous") +
+                    attr("description", "Simulation time") + attr("unit", "s") + "/>\n";
+        out.push_back(t);
+    }
+    for (std::size_t i = 0; i < controller_variable_count(); ++i) {
+        const ControllerVariable& v = controller_variables()[i];
+        const std::uint32_t vr = static_cast<std::uint32_t>(i + 1);
+        std::string causality, variability, initial;
+        switch (v.causality) {
+            case ControllerCausality::Input: causality = "input", variability = "continuous"; break;
+            case ControllerCausality::Output:
+                causality = "output", variability = "discrete", initial = "calculated";
+                break;
+            case ControllerCausality::Parameter:
+                causality = "parameter", variability = "fixed", initial = "exact";
+                break;
+        }
+        std::string head = attr("name", v.name) + attr("valueReference", std::to_string(vr)) +
+                           attr("description", v.description) + attr("causality", causality) +
+                           attr("variability", variability);
+        if (!initial.empty()) head += attr("initial", initial);
+        std::string value;
+        if (!v.integer && v.unit[0] != '\0') value += attr("unit", v.unit);
+        if (v.causality != ControllerCausality::Output) {
+            value += attr("start", v.integer ? std::to_string(static_cast<long long>(v.start)) : num(v.start));
+            if (std::isfinite(v.min)) {
+                double lo = v.min;
+                if (!v.min_inclusive) lo = v.min == 0.0 ? std::numeric_limits<double>::min() : std::nextafter(v.min, HUGE_VAL);
+                value += attr("min", v.integer ? std::to_string(static_cast<long long>(lo)) : num(lo));
+            }
+            if (std::isfinite(v.max))
+                value += attr("max", v.integer ? std::to_string(static_cast<long long>(v.max)) : num(v.max));
+        }
+        Row r;
+        r.vr = vr;
+        r.output_like = r.initial_unknown = v.causality == ControllerCausality::Output;
+        if (fmi == 2) {
+            r.element = "    <ScalarVariable" + head + ">\n      <" + (v.integer ? "Integer" : "Real") + value +
+                        "/>\n    </ScalarVariable>\n";
+        } else {
+            r.element = "    <" + std::string(v.integer ? "Int32" : "Float64") + head + value + "/>\n";
+        }
+        out.push_back(r);
+    }
+    return out;
+}
+
+bool g_controller = false;  // which model is being written
+
 std::string unit_definitions(int fmi) {
     std::vector<std::string> units;
+    if (g_controller) {
+        for (std::size_t i = 0; i < controller_variable_count(); ++i) {
+            const ControllerVariable& v = controller_variables()[i];
+            if (!v.integer && v.unit[0] != '\0') units.push_back(v.unit);
+        }
+    } else {
     for (std::size_t i = 0; i < variable_count(); ++i) {
         const VariableInfo& v = variable_table()[i];
         if (v.type == VarType::Real && v.unit[0] != '\0') units.push_back(v.unit);
+    }
     }
     if (fmi == 3) units.push_back("s");
     std::sort(units.begin(), units.end());
@@ -282,13 +349,13 @@ std::string default_experiment() {
 }
 
 std::string model_description(int fmi, const std::string& model, const std::string& version) {
-    const std::vector<Row> vars = rows(fmi);
-    const std::string token = fmu::instantiation_token();
+    const std::vector<Row> vars = g_controller ? controller_rows(fmi) : rows(fmi);
+    const std::string token = g_controller ? fmu::controller_instantiation_token() : fmu::instantiation_token();
     const std::string tool = "drillstring " + version + " (modelDescription generated from the variable table)";
     std::ostringstream os;
     os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     os << "<fmiModelDescription" << attr("fmiVersion", fmi == 2 ? "2.0" : "3.0") << attr("modelName", model)
-       << attr(fmi == 2 ? "guid" : "instantiationToken", token) << attr("description", fmu::kModelDescription)
+       << attr(fmi == 2 ? "guid" : "instantiationToken", token) << attr("description", g_controller ? fmu::kControllerModelDescription : fmu::kModelDescription)
        << attr("version", version) << attr("generationTool", tool) << attr("license", "MIT")
        << attr("variableNamingConvention", "structured");
     if (fmi == 2) os << attr("numberOfEventIndicators", "0");
@@ -361,11 +428,12 @@ int main(int argc, char** argv) {
         else return usage();
     }
     if ((fmi != 2 && fmi != 3) || output.empty()) return usage();
-    if (model != fmu::kModelIdentifier) {
+    if (model != fmu::kModelIdentifier && model != fmu::kControllerModelIdentifier) {
         std::cerr << "generate_model_description: unknown model '" << model << "' (known: " << fmu::kModelIdentifier
-                  << ")\n";
+                  << ", " << fmu::kControllerModelIdentifier << ")\n";
         return 2;
     }
+    g_controller = model == fmu::kControllerModelIdentifier;
     try {
         const std::string xml = model_description(fmi, model, version);
         std::ofstream f(output, std::ios::binary);

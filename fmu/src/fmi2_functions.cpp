@@ -7,11 +7,10 @@
 
 #include "fmi2Functions.h"
 #include "glue.hpp"
-#include "instance.hpp"
-#include "model_info.hpp"
+#include "model.hpp"
 
 using drillstring::fmu::FmuError;
-using drillstring::fmu::Instance;
+using Instance = drillstring::fmu::ModelInstance;  // DrillString or TopDriveController (model.hpp)
 using drillstring::fmu::Mode;
 using drillstring::fmu::Status;
 namespace glue = drillstring::fmu::glue;
@@ -90,7 +89,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (name.empty()) return fail("instanceName must be a non-empty string");
         if (fmuType != fmi2CoSimulation)
             return fail("fmuType must be fmi2CoSimulation: this FMU has no Model Exchange interface");
-        const std::string token = fmu::instantiation_token();
+        const std::string token = fmu::model_instantiation_token();
         if (!fmuGUID || token != fmuGUID)
             return fail(std::string("GUID '") + (fmuGUID ? fmuGUID : "(null)") + "' does not match this FMU's '" +
                         token + "' (a modelDescription.xml from another build?)");

@@ -8,11 +8,10 @@
 
 #include "fmi3Functions.h"
 #include "glue.hpp"
-#include "instance.hpp"
-#include "model_info.hpp"
+#include "model.hpp"
 
 using drillstring::fmu::FmuError;
-using drillstring::fmu::Instance;
+using Instance = drillstring::fmu::ModelInstance;  // DrillString or TopDriveController (model.hpp)
 using drillstring::fmu::Mode;
 using drillstring::fmu::Status;
 namespace glue = drillstring::fmu::glue;
@@ -129,7 +128,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
         if (name.empty())
             return refuse_instantiation(fn, instanceName, instanceEnvironment, logMessage,
                                         "instanceName must be a non-empty string");
-        const std::string token = fmu::instantiation_token();
+        const std::string token = fmu::model_instantiation_token();
         if (!instantiationToken || token != instantiationToken)
             return refuse_instantiation(
                 fn, instanceName, instanceEnvironment, logMessage,

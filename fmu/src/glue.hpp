@@ -9,6 +9,8 @@
 
 #include "instance.hpp"
 
+// Every helper below is generic over the model instance type (Instance for DrillString,
+// ControllerInstance for TopDriveController): anything with mode(), set_mode(), logging() and log().
 namespace drillstring::fmu::glue {
 
 // "file:///a/b%20c/" → "/a/b c/" (with a trailing '/'); "" when the URI is not a local file URI.
@@ -22,10 +24,11 @@ constexpr unsigned mask(Mode m) { return static_cast<unsigned>(m); }
 inline constexpr unsigned kAnyMode = ~0u;
 
 // Logs a call with its arguments under logCalls (formatted only when that category is on).
+template <class Inst>
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif
-inline void trace(const Instance& inst, const char* fmt, ...) {
+inline void trace(const Inst& inst, const char* fmt, ...) {
     if (!inst.logging(kLogCalls)) return;
     char buf[512];
     va_list ap;
@@ -38,8 +41,8 @@ inline void trace(const Instance& inst, const char* fmt, ...) {
 // Runs `body(inst)` if the instance is in one of the `allowed` modes. Any failure (a wrong mode, an
 // exception of any kind) is logged under logStatusError with the function's name and puts the instance
 // into Mode::Error; nothing is thrown across the C boundary.
-template <class Body>
-Status guarded(Instance* inst, const char* function, unsigned allowed, Body&& body) noexcept {
+template <class Inst, class Body>
+Status guarded(Inst* inst, const char* function, unsigned allowed, Body&& body) noexcept {
     if (!inst) return Status::Error;
     try {
         if (!(mask(inst->mode()) & allowed)) {
@@ -66,8 +69,9 @@ Status guarded(Instance* inst, const char* function, unsigned allowed, Body&& bo
 }
 
 // For functions the FMU does not support: logs why and returns Error.
-inline Status unsupported(Instance* inst, const char* function, const char* why) noexcept {
-    return guarded(inst, function, kAnyMode, [&](Instance& i) {
+template <class Inst>
+inline Status unsupported(Inst* inst, const char* function, const char* why) noexcept {
+    return guarded(inst, function, kAnyMode, [&](Inst& i) {
         i.log(kLogStatusError, Status::Error, std::string(function) + ": not supported: " + why);
         return Status::Error;
     });

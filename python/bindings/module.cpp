@@ -317,6 +317,7 @@ PYBIND11_MODULE(_core, m) {
         }
     });
 
+    void ds_register_controllers(py::module_&); ds_register_controllers(m);  // issue 4: bindings/controllers.cpp
     m.def("variable_table", []() {
         py::list out;
         for (std::size_t i = 0; i < variable_count(); ++i) {

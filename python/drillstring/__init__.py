@@ -13,6 +13,7 @@ value is SI (rad/s, N·m, m, kg, s); RPM only in plots and summaries (``drillstr
 
 from . import _core  # noqa: F401  (the compiled extension; imported first so failures are clear)
 from . import metrics
+from . import controllers, cosim, reflectivity  # top-drive controllers, co-simulation (docs/controllers.md)
 from . import analysis  # frequency-domain analysis and linear stability (docs/analysis.md)
 from .case import Case, CaseError, load_case
 from .geometry import Section, natural_frequencies, sections_of
@@ -31,6 +32,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree wi
 
 __all__ = [
     "Case", "CaseError", "Profiles", "Result", "Section", "Simulator", "UnknownNameError", "Variable",
+    "controllers", "cosim", "reflectivity",
     "analysis", "defaults", "input_names", "load_case", "metrics", "natural_frequencies", "output_names",
     "parameter_names", "sections_of", "simulate", "units", "variable", "variables",
 ]

@@ -24,8 +24,8 @@ import zipfile
 from pathlib import Path
 from typing import List, Tuple, Union
 
-# Models shipped as FMUs; a second one (TopDriveController) comes in a later issue.
-MODELS: Tuple[str, ...] = ("DrillString",)
+# Models shipped as FMUs: the string, and the top-drive controllers (drillstring.controllers).
+MODELS: Tuple[str, ...] = ("DrillString", "TopDriveController")
 FMI_VERSIONS: Tuple[int, ...] = (2, 3)
 
 _DATA_DIR = Path(__file__).resolve().parent / "fmu_data"

@@ -1,0 +1,381 @@
+#include "drillstring/controllers.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+#include "drillstring/errors.hpp"
+#include "drillstring/section.hpp"
+
+namespace drillstring {
+namespace {
+
+std::string g(double x) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return buf;
+}
+
+void require_finite(const char* name, double x) {
+    if (!std::isfinite(x)) throw ParameterError(name, "must be finite, got " + g(x));
+}
+
+// lo < x (or lo ≤ x) and x ≤ hi.
+void require_range(const char* name, double x, double lo, bool lo_inclusive, double hi) {
+    require_finite(name, x);
+    const bool ok = (lo_inclusive ? x >= lo : x > lo) && x <= hi;
+    if (!ok)
+        throw ParameterError(name, std::string("must be in ") + (lo_inclusive ? "[" : "(") + g(lo) + ", " + g(hi) +
+                                       "], got " + g(x));
+}
+
+constexpr double kMaxDelaySamples = 1e6;
+
+}  // namespace
+
+void validate(const ControllerParameters& p) {
+    if (p.type < 0 || p.type > 2)
+        throw ParameterError("controller.type",
+                             "must be 0 (stiff PI), 1 (SoftTorque/SoftSpeed) or 2 (ZTorque), got " + std::to_string(p.type));
+    require_range("controller.pipe_impedance", p.pipe_impedance, 0.0, false, 1e9);
+    require_range("controller.topdrive_inertia", p.topdrive_inertia, 0.0, true, 1e9);
+    require_range("controller.tuning_frequency", p.tuning_frequency, 0.0, true, 1e4);
+    require_range("controller.kp", p.kp, 0.0, true, 1e12);
+    require_range("controller.ki", p.ki, 0.0, true, 1e15);
+    require_range("controller.sample_period", p.sample_period, 0.0, false, 10.0);
+    require_range("controller.lowpass_frequency", p.lowpass_frequency, 0.0, true, 1e6);
+    require_range("controller.highpass_frequency", p.highpass_frequency, 0.0, true, 1e6);
+    require_range("controller.measurement_delay", p.measurement_delay, 0.0, true, 100.0);
+    require_range("controller.torque_limit", p.torque_limit, 0.0, true, 1e12);
+    require_range("controller.inertia_compensation", p.inertia_compensation, 0.0, true, 2.0);
+    require_range("controller.torque_feedforward", p.torque_feedforward, 0.0, true, 2.0);
+    if (p.type == static_cast<int>(ControllerType::SoftTorque) && p.ki == 0.0 && p.tuning_frequency == 0.0 &&
+        p.topdrive_inertia > 0.0)
+        throw ParameterError("controller.tuning_frequency",
+                             "must be > 0 for controller.type 1 (SoftTorque: K_i = (2π f_c)² I_TD) unless "
+                             "controller.ki is given, got 0");
+    if (p.measurement_delay / p.sample_period > kMaxDelaySamples)
+        throw ParameterError("controller.measurement_delay",
+                             "must be at most 1e6 sample periods (controller.sample_period = " + g(p.sample_period) +
+                                 "), got " + g(p.measurement_delay));
+}
+
+ControllerTuning tuning_of(const ControllerParameters& p) {
+    ControllerTuning t;
+    const double z = p.pipe_impedance, I = p.topdrive_inertia, h = p.sample_period;
+    switch (static_cast<ControllerType>(p.type)) {
+        case ControllerType::StiffPI:
+            t.kp = 100.0 * z;
+            t.ki = 5.0 * I;
+            break;
+        case ControllerType::ZTorque:
+            // The seeds give ZTorque's structure, not its speed-loop gains. A softer loop than the stiff
+            // PI keeps the sampled drive closer to passive (R ≤ 1) up to the Nyquist frequency.
+            t.kp = 20.0 * z;
+            t.ki = 5.0 * I;
+            break;
+        case ControllerType::SoftTorque: {
+            const double wc = 2.0 * kPi * p.tuning_frequency;
+            t.kp = 4.0 * z;
+            t.ki = wc * wc * I;
+            break;
+        }
+    }
+    if (p.kp > 0.0) t.kp = p.kp;
+    if (p.ki > 0.0) t.ki = p.ki;
+    if (p.type == static_cast<int>(ControllerType::ZTorque)) {
+        t.lp_a = p.lowpass_frequency > 0.0 ? std::exp(-2.0 * kPi * p.lowpass_frequency * h) : 0.0;
+        t.highpass = p.highpass_frequency > 0.0;
+        t.hp_b = t.highpass ? std::exp(-2.0 * kPi * p.highpass_frequency * h) : 0.0;
+        t.delay_samples = static_cast<int>(std::lround(p.measurement_delay / h));
+    }
+    return t;
+}
+
+bool ControllerState::operator==(const ControllerState& o) const {
+    return started == o.started && samples == o.samples && first_time == o.first_time && last_call == o.last_call &&
+           output == o.output && integral == o.integral && lowpass == o.lowpass && hp_input == o.hp_input &&
+           hp_output == o.hp_output && command_prev == o.command_prev && speed_command == o.speed_command &&
+           torque_filtered == o.torque_filtered && delay_line == o.delay_line && delay_pos == o.delay_pos &&
+           saturated == o.saturated;
+}
+
+Controller::Controller(const ControllerParameters& p) : params_(p) {
+    validate(params_);
+    tuning_ = tuning_of(params_);
+    reset();
+}
+
+void Controller::reset() {
+    state_ = ControllerState{};
+    state_.delay_line.assign(static_cast<std::size_t>(tuning_.delay_samples), 0.0);
+}
+
+void Controller::set_state(const ControllerState& s) {
+    if (s.delay_line.size() != static_cast<std::size_t>(tuning_.delay_samples) ||
+        (s.delay_line.size() > 0 && s.delay_pos >= s.delay_line.size()) || (s.delay_line.empty() && s.delay_pos != 0))
+        throw StateError("the controller state has a delay line of " + std::to_string(s.delay_line.size()) +
+                         " samples; this controller has " + std::to_string(tuning_.delay_samples));
+    state_ = s;
+}
+
+double Controller::step(double t, double sp, double w, double tau) {
+    require_finite("time", t);
+    require_finite("setpoint.speed", sp);
+    require_finite("measured.speed", w);
+    require_finite("measured.torque", tau);
+    const double h = params_.sample_period;
+    ControllerState& s = state_;
+    if (!s.started) {
+        s.started = true;
+        s.first_time = t;
+        s.last_call = t;
+        s.samples = 0;
+        // Filters start at rest on the first measurement (no start-up transient from them).
+        s.lowpass = tau;
+        for (double& x : s.delay_line) x = tau;
+        s.hp_input = tau;
+        s.hp_output = 0.0;
+        s.torque_filtered = tau;
+        const double cmd = sp - (tuning_.highpass ? 0.0 : tau) / params_.pipe_impedance;
+        s.command_prev = params_.type == static_cast<int>(ControllerType::ZTorque) ? cmd : sp;
+    }
+    if (t < s.last_call - (1e-9 * h + 1e-12 * std::fabs(t)))
+        throw ParameterError("time", "must not go back: " + g(t) + " is before the previous call at " + g(s.last_call));
+    s.last_call = std::fmax(s.last_call, t);
+    const double tol = 1e-9 * h + 1e-12 * std::fabs(t);
+    while (s.first_time + static_cast<double>(s.samples) * h <= t + tol) {
+        sample(sp, w, tau);
+        ++s.samples;
+    }
+    return s.output;
+}
+
+void Controller::sample(double sp, double w, double tau) {
+    ControllerState& s = state_;
+    const ControllerTuning& k = tuning_;
+    const double h = params_.sample_period;
+    const bool zt = params_.type == static_cast<int>(ControllerType::ZTorque);
+    double cmd = sp, extra = 0.0;
+    if (zt) {
+        s.lowpass = k.lp_a * s.lowpass + (1.0 - k.lp_a) * tau;
+        double tf = s.lowpass;
+        if (!s.delay_line.empty()) {
+            tf = s.delay_line[s.delay_pos];
+            s.delay_line[s.delay_pos] = s.lowpass;
+            s.delay_pos = static_cast<std::uint32_t>((s.delay_pos + 1) % s.delay_line.size());
+        }
+        double tt = tf;
+        if (k.highpass) {
+            s.hp_output = k.hp_b * (s.hp_output + tf - s.hp_input);
+            s.hp_input = tf;
+            tt = s.hp_output;
+        }
+        s.torque_filtered = tf;
+        cmd = sp - tt / params_.pipe_impedance;
+        extra = params_.inertia_compensation * params_.topdrive_inertia * (cmd - s.command_prev) / h +
+                params_.torque_feedforward * tf;
+    }
+    s.speed_command = cmd;
+    s.command_prev = cmd;
+    const double e = cmd - w;
+    const double integral = s.integral + k.ki * h * e;
+    double u = k.kp * e + integral + extra;
+    s.saturated = false;
+    if (params_.torque_limit > 0.0 && std::fabs(u) > params_.torque_limit) {
+        const double lim = std::copysign(params_.torque_limit, u);
+        s.saturated = true;
+        // Conditional integration: keep integrating only when it moves the output back inside the limit.
+        if (e * u <= 0.0) s.integral = integral;
+        u = lim;
+    } else {
+        s.integral = integral;
+    }
+    s.output = u;
+}
+
+std::complex<double> Controller::impedance(double omega, bool continuous) const {
+    require_range("omega", omega, 0.0, false, 1e12);
+    using C = std::complex<double>;
+    const C j(0.0, 1.0);
+    const double h = params_.sample_period, I = params_.topdrive_inertia, zeta = params_.pipe_impedance;
+    const ControllerTuning& k = tuning_;
+    const C s = j * omega;
+    C S, Cpi, G(1.0), HP(1.0), D;
+    if (continuous) {
+        S = 1.0;
+        Cpi = k.kp + k.ki / s;
+        D = s;
+        if (params_.lowpass_frequency > 0.0) G = 1.0 / (1.0 + s / (2.0 * kPi * params_.lowpass_frequency));
+        G *= std::exp(-s * params_.measurement_delay);
+        if (k.highpass) HP = s / (s + 2.0 * kPi * params_.highpass_frequency);
+    } else {
+        const C zi = std::exp(-s * h);  // z⁻¹
+        S = (1.0 - zi) / (s * h);
+        Cpi = k.kp + k.ki * h / (1.0 - zi);
+        D = (1.0 - zi) / h;
+        G = (1.0 - k.lp_a) / (1.0 - k.lp_a * zi) * std::pow(zi, k.delay_samples);
+        if (k.highpass) HP = k.hp_b * (1.0 - zi) / (1.0 - k.hp_b * zi);
+    }
+    const C num = I * s + S * Cpi;
+    if (params_.type != static_cast<int>(ControllerType::ZTorque)) return num;
+    const double kappa = params_.inertia_compensation, gamma = params_.torque_feedforward;
+    return num / (1.0 - S * gamma * G + S * (Cpi + kappa * I * D) * HP * G / zeta);
+}
+
+double Controller::reflectivity(double omega, bool continuous) const {
+    const std::complex<double> z = impedance(omega, continuous);
+    const double zeta = params_.pipe_impedance;
+    return std::abs((z - zeta) / (z + zeta));
+}
+
+// --- variable table ------------------------------------------------------------------------------------
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const ControllerParameters kDefaults{};
+using CP = ControllerParameters;
+ControllerVariable par(const char* n, const char* unit, const char* d, double CP::*m, double lo, double hi,
+                       bool lo_incl = true) {
+    return {n, ControllerCausality::Parameter, false, unit, d, kDefaults.*m, lo, hi, lo_incl, m};
+}
+const ControllerVariable kControllerTable[] = {
+    {"setpoint.speed", ControllerCausality::Input, false, "rad/s", "Top-drive speed set-point", 0.0, -kInf, kInf, true,
+     nullptr},
+    {"measured.speed", ControllerCausality::Input, false, "rad/s",
+     "Measured top-drive speed (connect DrillString topdrive.speed)", 0.0, -kInf, kInf, true, nullptr},
+    {"measured.torque", ControllerCausality::Input, false, "N.m",
+     "Measured string torque at the top (connect DrillString topdrive.torque)", 0.0, -kInf, kInf, true, nullptr},
+    {"motor_torque", ControllerCausality::Output, false, "N.m",
+     "Motor torque command, held between samples (connect DrillString topdrive.motor_torque)",
+     std::numeric_limits<double>::quiet_NaN(), -kInf, kInf, true, nullptr},
+    {"controller.speed_command", ControllerCausality::Output, false, "rad/s",
+     "Speed command of the speed loop at the last sample (ZTorque: set-point minus filtered torque/impedance)",
+     std::numeric_limits<double>::quiet_NaN(), -kInf, kInf, true, nullptr},
+    {"controller.type", ControllerCausality::Parameter, true, "",
+     "0 stiff PI speed control, 1 tuned PI (SoftTorque/SoftSpeed), 2 impedance matching (ZTorque)", 0.0, 0.0, 2.0,
+     true, nullptr},
+    par("controller.pipe_impedance", "N.m.s/rad", "Pipe impedance zeta_p = J sqrt(G rho) of the top section",
+        &CP::pipe_impedance, 0.0, 1e9, false),
+    par("controller.topdrive_inertia", "kg.m2", "Top-drive inertia I_TD the tuning assumes", &CP::topdrive_inertia,
+        0.0, 1e9),
+    par("controller.tuning_frequency", "Hz",
+        "SoftTorque tuning frequency f_c (minimal reflectivity), K_i = (2 pi f_c)^2 I_TD; needed for type 1",
+        &CP::tuning_frequency, 0.0, 1e4),
+    par("controller.kp", "N.m.s/rad", "Proportional gain of the speed loop, 0 = default tuning (stiff PI 100 zeta_p, "
+        "SoftTorque 4 zeta_p, ZTorque 20 zeta_p)", &CP::kp, 0.0, 1e12),
+    par("controller.ki", "N.m/rad", "Integral gain of the speed loop, 0 = published tuning (5 I_TD; SoftTorque "
+        "(2 pi f_c)^2 I_TD)", &CP::ki, 0.0, 1e15),
+    par("controller.sample_period", "s", "Sample period of the discrete controller (zero-order hold)",
+        &CP::sample_period, 0.0, 10.0, false),
+    par("controller.lowpass_frequency", "Hz", "ZTorque: cut-off of the torque measurement low-pass, 0 = none",
+        &CP::lowpass_frequency, 0.0, 1e6),
+    par("controller.highpass_frequency", "Hz", "ZTorque: cut-off of the tracking high-pass on the torque, 0 = none",
+        &CP::highpass_frequency, 0.0, 1e6),
+    par("controller.measurement_delay", "s", "ZTorque: delay of the torque measurement (rounded to samples)",
+        &CP::measurement_delay, 0.0, 100.0),
+    par("controller.torque_limit", "N.m", "Motor torque limit |motor_torque| <= limit, 0 = none", &CP::torque_limit,
+        0.0, 1e12),
+    par("controller.inertia_compensation", "1", "ZTorque: inertia compensation factor kappa (I_TD d omega_cmd/dt), 0 = off",
+        &CP::inertia_compensation, 0.0, 2.0),
+    par("controller.torque_feedforward", "1", "ZTorque: feed-forward factor gamma of the filtered measured torque",
+        &CP::torque_feedforward, 0.0, 2.0),
+};
+}  // namespace
+
+const ControllerVariable* controller_variables() { return kControllerTable; }
+std::size_t controller_variable_count() { return sizeof(kControllerTable) / sizeof(kControllerTable[0]); }
+const ControllerVariable* find_controller_variable(const std::string& name) {
+    for (const ControllerVariable& v : kControllerTable)
+        if (name == v.name) return &v;
+    return nullptr;
+}
+double get_controller_parameter(const ControllerParameters& p, const ControllerVariable& v) {
+    if (v.causality != ControllerCausality::Parameter)
+        throw ParameterError(v.name, "is not a parameter");
+    if (v.integer) return static_cast<double>(p.type);
+    return p.*(v.real_parameter);
+}
+void set_controller_parameter(ControllerParameters& p, const ControllerVariable& v, double x) {
+    if (v.causality != ControllerCausality::Parameter) throw ParameterError(v.name, "is not a parameter");
+    require_range(v.name, x, v.min, v.min_inclusive, v.max);
+    if (v.integer) {
+        if (x != std::floor(x)) throw ParameterError(v.name, "must be an integer, got " + g(x));
+        if (x < 0 || x > 2)
+            throw ParameterError(v.name, "must be 0 (stiff PI), 1 (SoftTorque/SoftSpeed) or 2 (ZTorque), got " + g(x));
+        p.type = static_cast<int>(x);
+        return;
+    }
+    p.*(v.real_parameter) = x;
+}
+
+// --- serialisation -------------------------------------------------------------------------------------
+namespace {
+constexpr char kMagic[8] = {'D', 'S', 'C', 'T', 'R', 'L', 'S', '\0'};
+constexpr std::uint32_t kVersion = 1;
+
+void put_u64(std::vector<std::uint8_t>& out, std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+void put_f64(std::vector<std::uint8_t>& out, double x) {
+    std::uint64_t b;
+    std::memcpy(&b, &x, 8);
+    put_u64(out, b);
+}
+struct In {
+    const std::uint8_t* p;
+    std::size_t left;
+    std::uint64_t u64() {
+        if (left < 8) throw StateError("the serialized controller state is truncated");
+        std::uint64_t v = 0;
+        for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+        p += 8;
+        left -= 8;
+        return v;
+    }
+    double f64() {
+        const std::uint64_t b = u64();
+        double x;
+        std::memcpy(&x, &b, 8);
+        return x;
+    }
+};
+}  // namespace
+
+std::vector<std::uint8_t> serialize(const ControllerState& s) {
+    std::vector<std::uint8_t> out(kMagic, kMagic + 8);
+    put_u64(out, kVersion);
+    put_u64(out, (s.started ? 1u : 0u) | (s.saturated ? 2u : 0u));
+    put_u64(out, static_cast<std::uint64_t>(s.samples));
+    for (double x : {s.first_time, s.last_call, s.output, s.integral, s.lowpass, s.hp_input, s.hp_output,
+                     s.command_prev, s.speed_command, s.torque_filtered})
+        put_f64(out, x);
+    put_u64(out, s.delay_line.size());
+    for (double x : s.delay_line) put_f64(out, x);
+    put_u64(out, s.delay_pos);
+    return out;
+}
+
+ControllerState deserialize_controller_state(const std::uint8_t* data, std::size_t size) {
+    if (!data || size < 8 || std::memcmp(data, kMagic, 8) != 0)
+        throw StateError("not a serialized controller state (bad magic bytes)");
+    In r{data + 8, size - 8};
+    if (r.u64() != kVersion) throw StateError("serialized controller state: unsupported format version");
+    ControllerState s;
+    const std::uint64_t flags = r.u64();
+    s.started = flags & 1u;
+    s.saturated = flags & 2u;
+    s.samples = static_cast<std::int64_t>(r.u64());
+    for (double* x : {&s.first_time, &s.last_call, &s.output, &s.integral, &s.lowpass, &s.hp_input, &s.hp_output,
+                      &s.command_prev, &s.speed_command, &s.torque_filtered})
+        *x = r.f64();
+    const std::uint64_t n = r.u64();
+    if (n > r.left / 8) throw StateError("the serialized controller state is truncated");
+    s.delay_line.resize(n);
+    for (double& x : s.delay_line) x = r.f64();
+    s.delay_pos = static_cast<std::uint32_t>(r.u64());
+    if (r.left != 0) throw StateError("the serialized controller state has trailing bytes");
+    return s;
+}
+
+}  // namespace drillstring

@@ -1,0 +1,22 @@
+// Which model the FMI glue (fmi2_functions.cpp, fmi3_functions.cpp) is compiled for. The glue is generic
+// over the instance type; CMake compiles it once per model with DS_FMU_MODEL_<MODEL> defined:
+//   DrillString         → Instance (instance.hpp), the string over drillstring::Simulator
+//   TopDriveController  → ControllerInstance (controller_instance.hpp), over drillstring::Controller
+#pragma once
+#include <string>
+
+#include "instance.hpp"
+#include "model_info.hpp"
+
+#if defined(DS_FMU_MODEL_TOPDRIVECONTROLLER)
+#include "controller_instance.hpp"
+namespace drillstring::fmu {
+using ModelInstance = ControllerInstance;
+inline std::string model_instantiation_token() { return controller_instantiation_token(); }
+}  // namespace drillstring::fmu
+#else
+namespace drillstring::fmu {
+using ModelInstance = Instance;
+inline std::string model_instantiation_token() { return instantiation_token(); }
+}  // namespace drillstring::fmu
+#endif

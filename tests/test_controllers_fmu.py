@@ -1,0 +1,289 @@
+"""The TopDriveController FMU (FMI 2.0 and 3.0 Co-Simulation): validity, its variable table, identity
+with the Python controllers sample by sample and in closed loop with the DrillString FMU, state,
+strictness and error messages."""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+fmpy = pytest.importorskip("fmpy")
+
+from fmpy import extract, read_model_description  # noqa: E402
+from fmpy.fmi1 import FMICallException  # noqa: E402
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,  # noqa: E402
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.fmi3 import FMU3Slave  # noqa: E402
+from fmpy.validation import validate_fmu  # noqa: E402
+
+import drillstring as ds  # noqa: E402
+import drillstring.fmu as dfmu  # noqa: E402
+from drillstring import controllers as C  # noqa: E402
+from drillstring import cosim  # noqa: E402
+
+try:
+    from fmpy.logging import addLoggerProxy
+except Exception:  # pragma: no cover
+    addLoggerProxy = None
+
+VERSIONS = (2, 3)
+MODEL = "TopDriveController"
+ZETA = ds.sections_of()[0]["impedance"]
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    d = tmp_path_factory.mktemp("tdc")
+    return {v: dfmu.export(d / f"TDC{v}.fmu", fmi_version=v, model=MODEL) for v in VERSIONS}
+
+
+@pytest.fixture(scope="module")
+def unpacked(files, tmp_path_factory):
+    return {v: (extract(str(p), unzipdir=str(tmp_path_factory.mktemp(f"u{v}"))), read_model_description(str(p)))
+            for v, p in files.items()}
+
+
+class Fmu:
+    def __init__(self, unpacked, version, token=None):
+        unzipdir, md = unpacked[version]
+        self.version, self.md = version, md
+        self.vars = {v.name: v for v in md.modelVariables}
+        self.logs = []
+        kw = dict(guid=token if token is not None else md.guid, unzipDirectory=unzipdir,
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="ctrl")
+        if version == 2:
+            self.fmu = FMU2Slave(**kw)
+            cb = fmi2CallbackFunctions()
+            cb.logger = fmi2CallbackLoggerTYPE(lambda env, n, s, c, m: self.logs.append((c.decode(), m.decode())))
+            cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
+            cb.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
+            if addLoggerProxy is not None:
+                addLoggerProxy(ctypes.byref(cb))
+            self._cb = cb
+            self.fmu.instantiate(callbacks=cb)
+        else:
+            self.fmu = FMU3Slave(**kw)
+            self.fmu.instantiate(logMessage=lambda env, s, c, m: self.logs.append((c.decode(), m.decode())))
+
+    def errors(self):
+        return [m for c, m in self.logs if c == "logStatusError"]
+
+    def set(self, values):
+        for name, value in values.items():
+            v = self.vars[name]
+            if v.type in ("Integer", "Int32"):
+                (self.fmu.setInteger if self.version == 2 else self.fmu.setInt32)([v.valueReference], [int(value)])
+            else:
+                (self.fmu.setReal if self.version == 2 else self.fmu.setFloat64)([v.valueReference], [float(value)])
+
+    def get(self, name):
+        v = self.vars[name]
+        return (self.fmu.getReal if self.version == 2 else self.fmu.getFloat64)([v.valueReference])[0]
+
+    def init(self, params, start=0.0):
+        self.set(params)
+        if self.version == 2:
+            self.fmu.setupExperiment(startTime=start)
+            self.fmu.enterInitializationMode()
+        else:
+            self.fmu.enterInitializationMode(startTime=start)
+        self.fmu.exitInitializationMode()
+        return self
+
+    def step(self, t, h):
+        self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+
+
+def expect_error(inst, call, *args, match, **kw):
+    before = len(inst.errors())
+    with pytest.raises(FMICallException):
+        call(*args, **kw)
+    new = inst.errors()[before:]
+    assert any(match in m for m in new), new
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_validate_fmu_finds_no_problem(files, version):
+    assert validate_fmu(str(files[version])) == []
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_model_description_is_the_controller_table(unpacked, version):
+    _, md = unpacked[version]
+    table = C.controller_variables()
+    vars_ = [v for v in md.modelVariables if v.name != "time"]
+    assert [v.name for v in vars_] == [t["name"] for t in table]
+    assert [v.valueReference for v in vars_] == list(range(1, len(table) + 1))
+    for v, t in zip(vars_, table):
+        assert v.causality == t["causality"]
+        if t["causality"] != "output":
+            assert float(v.start) == t["start"]
+    names = {v.name for v in vars_}
+    for n in ("setpoint.speed", "measured.speed", "measured.torque", "motor_torque", "controller.type",
+              "controller.pipe_impedance", "controller.topdrive_inertia", "controller.tuning_frequency",
+              "controller.kp", "controller.ki", "controller.lowpass_frequency", "controller.highpass_frequency",
+              "controller.measurement_delay", "controller.torque_limit", "controller.sample_period"):
+        assert n in names
+    assert md.coSimulation.modelIdentifier == MODEL
+    assert {o.variable.name for o in md.outputs} == {"motor_torque", "controller.speed_command"}
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_binary_exports_exactly_the_fmi_functions_and_needs_only_the_c_runtime(unpacked, version):
+    nm, readelf = shutil.which("nm"), shutil.which("readelf")
+    if nm is None or readelf is None:
+        pytest.skip("binutils (nm, readelf) not installed")
+    so = Path(unpacked[version][0]) / "binaries" / ("linux64" if version == 2 else "x86_64-linux") / f"{MODEL}.so"
+    out = subprocess.run([nm, "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True).stdout
+    exported = {line.split()[-1] for line in out.splitlines() if line.strip()}
+    header = (Path(fmpy.__file__).parent / "c-code" / f"fmi{version}Functions.h").read_text()
+    declared = set(re.findall(r"^\s*FMI%d_Export\s+\w+TYPE\s+(\w+);" % version, header, re.M))
+    assert declared and exported == declared
+    dyn = subprocess.run([readelf, "-d", str(so)], capture_output=True, text=True, check=True).stdout
+    needed = {line.split("[")[1].split("]")[0] for line in dyn.splitlines() if "(NEEDED)" in line}
+    assert needed <= {"libc.so.6", "libm.so.6", "ld-linux-x86-64.so.2"}, needed
+
+
+def test_cli_exports_the_controller(tmp_path):
+    from drillstring.cli import main
+    out = tmp_path / "c.fmu"
+    assert main(["fmu", "export", "--model", MODEL, "--fmi-version", "3", "--output", str(out)]) == 0
+    assert read_model_description(str(out)).coSimulation.modelIdentifier == MODEL
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+@pytest.mark.parametrize("kind", [0, 1, 2])
+def test_fmu_equals_the_python_controller_sample_by_sample(unpacked, version, kind):
+    params = {"controller.type": kind, "controller.tuning_frequency": 0.3, "controller.sample_period": 0.01,
+              "controller.lowpass_frequency": 4.0, "controller.measurement_delay": 0.03,
+              "controller.torque_limit": 4e4}
+    py = C.from_parameters(params)
+    f = Fmu(unpacked, version).init(params)
+    rng = np.random.default_rng(kind)
+    h = 0.004  # communication step below the sample period: the FMU samples at the first point after each instant
+    for k in range(400):
+        t = k * h
+        m = {"setpoint.speed": 5.0 + rng.normal(), "measured.speed": 5.0 + rng.normal(),
+             "measured.torque": 1e4 + 1e3 * rng.normal()}
+        f.set(m)
+        f.step(t, h)
+        assert f.get("motor_torque") == py.step(t, m)
+        assert f.get("controller.speed_command") == py.speed_command
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_closed_loop_fmu_controller_equals_python_controller_and_in_process_loop(version):
+    P = {"topdrive.mode": 0, "pipe.length": 1000.0, "bha.length": 0.0, "solver.cell_length": 25.0,
+         "bit.inertia": 100.0, "well.inclination": 0.3, "side_friction.transition_speed": 0.05}
+    h = 2 * ds.Simulator(P).dt
+    ctrl = C.SoftTorque.for_string(P, sample_period=h)
+    out = {}
+    for kind in ("python", "fmu"):
+        s = cosim.System()
+        s.add_fmu("string", dfmu.packaged_fmu(version), P)
+        if kind == "python":
+            s.add_controller("ctrl", ctrl.copy())
+        else:
+            s.add_fmu("ctrl", dfmu.packaged_fmu(version, MODEL), ctrl.fmu_start_values())
+        s.connect_topdrive("string", "ctrl")
+        s.set_input("ctrl.setpoint.speed", ([0.0, 2.0], [0.0, 6.0]))
+        out[kind] = s.simulate(8.0, h, order=["ctrl", "string"], record=["string.bit.speed", "string.topdrive.torque"])
+    assert np.array_equal(out["python"]["string.bit.speed"], out["fmu"]["string.bit.speed"])
+    assert np.array_equal(out["python"]["string.topdrive.torque"], out["fmu"]["string.topdrive.torque"])
+    assert np.ptp(out["fmu"]["string.bit.speed"]) > 1.0  # something happened
+    cl = C.closed_loop(ctrl.copy(), P, t_end=8.0, setpoint=([0.0, 2.0], [0.0, 6.0]), communication_step=h,
+                       side_friction_profile=None)
+    n = min(len(cl.time), len(out["fmu"].time))
+    assert np.allclose(cl.time[:n], out["fmu"].time[:n], rtol=0, atol=1e-9)
+    assert np.allclose(cl["bit.speed"][:n], out["fmu"]["string.bit.speed"][:n], rtol=1e-12, atol=1e-10)
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_state_round_trip_direct_and_serialized(unpacked, version):
+    params = {"controller.type": 2, "controller.measurement_delay": 0.05, "controller.lowpass_frequency": 3.0}
+    f = Fmu(unpacked, version).init(params)
+    rng = np.random.default_rng(3)
+    data = rng.normal(size=(200, 3)) * [1, 1, 1e3]
+
+    def run(inst, ks):
+        out = []
+        for k in ks:
+            inst.set(dict(zip(("setpoint.speed", "measured.speed", "measured.torque"), data[k])))
+            inst.step(k * 0.01, 0.01)
+            out.append(inst.get("motor_torque"))
+        return out
+
+    run(f, range(100))
+    getter = f.fmu.getFMUstate if version == 2 else f.fmu.getFMUState
+    setter = f.fmu.setFMUstate if version == 2 else f.fmu.setFMUState
+    ser = f.fmu.serializeFMUstate if version == 2 else f.fmu.serializeFMUState
+    deser = f.fmu.deSerializeFMUstate if version == 2 else f.fmu.deserializeFMUState
+    s = getter()
+    raw = ser(s)
+    ref = run(f, range(100, 200))
+    setter(s)
+    assert run(f, range(100, 200)) == ref
+    g = Fmu(unpacked, version).init({})  # another instance with other parameters
+    setter_g = g.fmu.setFMUstate if version == 2 else g.fmu.setFMUState
+    setter_g((g.fmu.deSerializeFMUstate if version == 2 else g.fmu.deserializeFMUState)(raw))
+    assert run(g, range(100, 200)) == ref
+    with pytest.raises(FMICallException):
+        deser(bytes(raw[:-3]))
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_errors_are_logged_with_the_parameter_and_range(unpacked, version):
+    def setr(f):
+        return f.fmu.setReal if version == 2 else f.fmu.setFloat64
+
+    def seti(f):
+        return f.fmu.setInteger if version == 2 else f.fmu.setInt32
+
+    vr = {v.name: v.valueReference for v in unpacked[version][1].modelVariables}
+    f = Fmu(unpacked, version)
+    expect_error(f, setr(f), [vr["controller.kp"]], [-1.0], match="controller.kp: must be in [0, 1000000000000], got -1")
+    f = Fmu(unpacked, version)
+    expect_error(f, seti(f), [vr["controller.type"]], [5], match="controller.type: must be in [0, 2], got 5")
+    f = Fmu(unpacked, version)
+    expect_error(f, setr(f), [vr["controller.sample_period"]], [0.0],
+                 match="controller.sample_period: must be in (0, 10]")
+    # a combination is checked at exitInitializationMode
+    f = Fmu(unpacked, version)
+    f.set({"controller.type": 1})
+    if version == 2:
+        f.fmu.setupExperiment(startTime=0.0)
+        f.fmu.enterInitializationMode()
+    else:
+        f.fmu.enterInitializationMode(startTime=0.0)
+    expect_error(f, f.fmu.exitInitializationMode, match="controller.tuning_frequency: must be > 0 for controller.type 1")
+    # after an Error only Get, Reset, SetFMUstate, Free: doStep refused, Reset brings it back
+    expect_error(f, f.fmu.doStep, currentCommunicationPoint=0.0, communicationStepSize=0.01, match="not allowed in Error")
+    f.fmu.reset()
+    f.init({"controller.type": 1, "controller.tuning_frequency": 0.2})
+    f.step(0.0, 0.01)
+    # a parameter in step mode, a wrong time, a bad step, a non-finite input, setting an output
+    f = Fmu(unpacked, version).init({})
+    expect_error(f, setr(f), [vr["controller.kp"]], [1.0], match="controller.kp is a fixed parameter")
+    f = Fmu(unpacked, version).init({})
+    expect_error(f, f.fmu.doStep, currentCommunicationPoint=1.0, communicationStepSize=0.01,
+                 match="does not match the FMU's time")
+    f = Fmu(unpacked, version).init({})
+    expect_error(f, f.fmu.doStep, currentCommunicationPoint=0.0, communicationStepSize=-0.01,
+                 match="communicationStepSize must be finite and > 0")
+    f = Fmu(unpacked, version).init({})
+    expect_error(f, setr(f), [vr["measured.torque"]], [math.nan], match="measured.torque: must be finite")
+    f = Fmu(unpacked, version).init({})
+    expect_error(f, setr(f), [vr["motor_torque"]], [1.0], match="motor_torque is an output")
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_wrong_token_refuses_instantiation(unpacked, version):
+    with pytest.raises(Exception):
+        Fmu(unpacked, version, token="{00000000-0000-0000-0000-000000000000}")

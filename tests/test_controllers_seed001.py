@@ -1,0 +1,45 @@
+"""Seed 001's conclusions on an off-bottom side-friction case (examples/off_bottom_aarsnes_shor.toml, run
+with the top drive as an inertia under each controller instead of a prescribed speed).
+
+Reproduced: stick-slip persists under stiff speed control; ZTorque (with torque measurement) removes
+the sticking; the tuned PI (SoftTorque) reduces it. Not reproduced on this case: the tuned PI making
+stick-slip *worse* when μ_d/μ_s < 0.8 (here it reduces it at 0.5, 0.7 and 0.9 alike) — see the report
+of issue 4; the case was tuned for stiff control (its numbers are ours, not the seed's).
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+import drillstring as ds
+from drillstring import controllers as C
+
+
+@pytest.fixture
+def case(examples_dir):
+    return ds.load_case(examples_dir / "off_bottom_aarsnes_shor.toml")
+
+
+def run(case, cls, ratio):
+    p = dict(case.parameters)
+    p["topdrive.mode"] = 0
+    p["side_friction.dynamic_coefficient"] = ratio * p["side_friction.static_coefficient"]
+    c = cls.for_string(p, sample_period=0.01)
+    w = ds.metrics.rad_per_s(40.0)
+    res = C.closed_loop(c, p, t_end=240.0, setpoint=([0.0, 10.0], [0.0, w]), communication_step=0.01)
+    s = res.summary((160.0, 240.0))
+    assert s["bit_speed_mean"] == pytest.approx(w, rel=0.1)  # every controller holds 40 RPM on average
+    return s
+
+
+@pytest.mark.parametrize("ratio", [0.5, 0.9])
+def test_stiff_keeps_stick_slip_ztorque_removes_it_tuned_pi_reduces_it(case, ratio):
+    stiff = run(case, C.StiffPI, ratio)
+    soft = run(case, C.SoftTorque, ratio)
+    ztorque = run(case, C.ZTorque, ratio)
+    assert stiff["stick_slip_severity"] > 1.0 and stiff["bit_stuck_fraction"] > 0.2
+    assert ztorque["bit_stuck_fraction"] == 0.0 and ztorque["stick_slip_severity"] < 0.5
+    assert soft["bit_stuck_fraction"] == 0.0 and soft["stick_slip_severity"] < 0.5 * stiff["stick_slip_severity"]
+    assert not math.isnan(soft["stick_slip_severity"])
