@@ -150,8 +150,15 @@ void Simulator::step() {
     commit_ends(top, bit, A, B);
     waves_.finish_step();
     if (axial() && params_.bit_model == static_cast<int>(BitModel::Regenerative))
-        record_bit_history(s.axial, s.bit_angle, s.axial.bit_position, 2.0 * kPi / params_.bit_blades, grid_.dt,
+    {
+        // The history holds the rock surface the blades leave behind, not the bit position: where the bit
+        // was off bottom (above the surface cut one blade passage earlier) that older surface remains, so
+        // a bit coming back down cuts rock, not the air it bounced through.
+        const double blade = 2.0 * kPi / params_.bit_blades;
+        const double surface = delayed_position(s.axial, s.bit_angle, blade, grid_.dt, s.step).position;
+        record_bit_history(s.axial, s.bit_angle, std::max(s.axial.bit_position, surface), blade, grid_.dt,
                            params_.bit_history_duration, s.step);
+    }
 }
 
 void Simulator::step_pair() {
@@ -265,6 +272,7 @@ Outputs Simulator::outputs() const {
         o.bit_weight = params_.bit_model == static_cast<int>(BitModel::VelocityWeakening) ? s.inputs.weight_on_bit : 0.0;
         o.hook_load = buoyed_weight_ - o.bit_weight;
     }
+    o.bit_off_bottom = o.bit_weight <= 0.0 ? 1.0 : 0.0;  // bouncing: the bit lifted off (d ≤ 0, no contact)
     return o;
 }
 

@@ -137,6 +137,9 @@ const VariableInfo kTable[] = {
     int_param("axial.top_mode", "0 prescribed hoist.velocity, 1 prescribed hook.force", &P::axial_top_mode, 0, 1),
     real_param("damping.axial_viscous", "1/s", "Distributed axial viscous damping k_a", &P::damping_axial_viscous,
                0.0, 1e4),
+    // --- round 2, lead: appended
+    output("bit.off_bottom", "1", "1 while the rock carries no axial force on the bit (lifted off, bouncing), else 0",
+           &Outputs::bit_off_bottom),
 };
 
 constexpr std::size_t kCount = sizeof(kTable) / sizeof(kTable[0]);
