@@ -199,8 +199,11 @@ void Simulator::step_pair() {
 }
 
 void Simulator::step(std::int64_t count) {
-    // Pairs of steps in one sweep where nothing couples the steps but the waves: torsional only.
-    const bool pairs = !axial() && grid_.segments >= 2;
+    // Pairs of steps in one sweep where nothing couples the steps but the waves (torsional only), and
+    // only once the three streamed arrays (24 bytes per node) outgrow a typical 48 KiB L1 cache: below
+    // that a single sweep is already cache-resident and the pairing only adds per-chunk overhead.
+    constexpr std::size_t kPairFromNodes = 2048;
+    const bool pairs = !axial() && grid_.segments >= kPairFromNodes;
     std::int64_t i = 0;
     if (pairs)
         for (; i + 2 <= count; i += 2) step_pair();
