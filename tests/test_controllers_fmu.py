@@ -287,3 +287,41 @@ def test_errors_are_logged_with_the_parameter_and_range(unpacked, version):
 def test_wrong_token_refuses_instantiation(unpacked, version):
     with pytest.raises(Exception):
         Fmu(unpacked, version, token="{00000000-0000-0000-0000-000000000000}")
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_fifty_controller_instances_alive_at_once_match_one_at_a_time(unpacked, version):
+    # Different types and impedances; the same measured signals fed to all, interleaved step by step.
+    def params(i):
+        return {"controller.type": i % 3, "controller.pipe_impedance": 250.0 + 5.0 * i,
+                "controller.topdrive_inertia": 1500.0 + 20.0 * i, "controller.tuning_frequency": 0.2 + 0.01 * i}
+
+    def inputs(k):
+        t = 0.01 * k
+        return {"setpoint.speed": min(t, 1.0) * 6.0, "measured.speed": 5.0 + math.sin(3.0 * t),
+                "measured.torque": 8000.0 + 500.0 * math.cos(1.7 * t)}
+
+    def run_alone(i, steps=200):
+        inst = Fmu(unpacked, version).init(params(i))
+        out = []
+        for k in range(steps):
+            inst.set(inputs(k))
+            inst.step(0.01 * k, 0.01)
+            out.append(inst.get("motor_torque"))
+        inst.fmu.terminate()
+        inst.fmu.freeInstance()
+        return out
+
+    alone = [run_alone(i) for i in range(50)]
+    insts = [Fmu(unpacked, version).init(params(i)) for i in range(50)]
+    together = [[] for _ in insts]
+    for k in range(200):
+        for i, inst in enumerate(insts):
+            inst.set(inputs(k))
+            inst.step(0.01 * k, 0.01)
+            together[i].append(inst.get("motor_torque"))
+    for inst in insts:
+        inst.fmu.terminate()
+        inst.fmu.freeInstance()
+    assert together == alone
+    assert len({tuple(o) for o in alone}) == 50  # the instances really differ
