@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 
+#include "drillstring/bytes.hpp"
 #include "drillstring/errors.hpp"
 #include "drillstring/section.hpp"
 
@@ -314,52 +315,26 @@ namespace {
 constexpr char kMagic[8] = {'D', 'S', 'C', 'T', 'R', 'L', 'S', '\0'};
 constexpr std::uint32_t kVersion = 1;
 
-void put_u64(std::vector<std::uint8_t>& out, std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-void put_f64(std::vector<std::uint8_t>& out, double x) {
-    std::uint64_t b;
-    std::memcpy(&b, &x, 8);
-    put_u64(out, b);
-}
-struct In {
-    const std::uint8_t* p;
-    std::size_t left;
-    std::uint64_t u64() {
-        if (left < 8) throw StateError("the serialized controller state is truncated");
-        std::uint64_t v = 0;
-        for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-        p += 8;
-        left -= 8;
-        return v;
-    }
-    double f64() {
-        const std::uint64_t b = u64();
-        double x;
-        std::memcpy(&x, &b, 8);
-        return x;
-    }
-};
 }  // namespace
 
 std::vector<std::uint8_t> serialize(const ControllerState& s) {
-    std::vector<std::uint8_t> out(kMagic, kMagic + 8);
-    put_u64(out, kVersion);
-    put_u64(out, (s.started ? 1u : 0u) | (s.saturated ? 2u : 0u));
-    put_u64(out, static_cast<std::uint64_t>(s.samples));
+    ByteWriter w;
+    w.raw(reinterpret_cast<const std::uint8_t*>(kMagic), 8);
+    w.u64(kVersion);
+    w.u64((s.started ? 1u : 0u) | (s.saturated ? 2u : 0u));
+    w.u64(static_cast<std::uint64_t>(s.samples));
     for (double x : {s.first_time, s.last_call, s.output, s.integral, s.lowpass, s.hp_input, s.hp_output,
                      s.command_prev, s.speed_command, s.torque_filtered})
-        put_f64(out, x);
-    put_u64(out, s.delay_line.size());
-    for (double x : s.delay_line) put_f64(out, x);
-    put_u64(out, s.delay_pos);
-    return out;
+        w.f64(x);
+    w.vec(s.delay_line);
+    w.u64(s.delay_pos);
+    return std::move(w.out);
 }
 
 ControllerState deserialize_controller_state(const std::uint8_t* data, std::size_t size) {
     if (!data || size < 8 || std::memcmp(data, kMagic, 8) != 0)
         throw StateError("not a serialized controller state (bad magic bytes)");
-    In r{data + 8, size - 8};
+    ByteReader r{data + 8, size - 8, "the serialized controller state"};
     if (r.u64() != kVersion) throw StateError("serialized controller state: unsupported format version");
     ControllerState s;
     const std::uint64_t flags = r.u64();
@@ -369,10 +344,7 @@ ControllerState deserialize_controller_state(const std::uint8_t* data, std::size
     for (double* x : {&s.first_time, &s.last_call, &s.output, &s.integral, &s.lowpass, &s.hp_input, &s.hp_output,
                       &s.command_prev, &s.speed_command, &s.torque_filtered})
         *x = r.f64();
-    const std::uint64_t n = r.u64();
-    if (n > r.left / 8) throw StateError("the serialized controller state is truncated");
-    s.delay_line.resize(n);
-    for (double& x : s.delay_line) x = r.f64();
+    s.delay_line = r.vec();
     s.delay_pos = static_cast<std::uint32_t>(r.u64());
     if (r.left != 0) throw StateError("the serialized controller state has trailing bytes");
     return s;

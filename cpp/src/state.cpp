@@ -4,6 +4,7 @@
 #include <deque>
 #include <string>
 
+#include "drillstring/bytes.hpp"
 #include "drillstring/errors.hpp"
 
 namespace drillstring {
@@ -11,67 +12,8 @@ namespace {
 
 constexpr char kMagic[8] = {'D', 'S', 'S', 'T', 'A', 'T', 'E', '\0'};
 
-// Little-endian writer/reader; the byte order of the host is checked at run time so the format is the
-// same on every platform.
-bool host_is_little_endian() {
-    const std::uint16_t x = 1;
-    unsigned char c;
-    std::memcpy(&c, &x, 1);
-    return c == 1;
-}
-
-struct Writer {
-    std::vector<std::uint8_t> out;
-    void raw(const void* p, std::size_t n) {
-        const auto* b = static_cast<const std::uint8_t*>(p);
-        if (host_is_little_endian()) {
-            out.insert(out.end(), b, b + n);
-        } else {
-            for (std::size_t i = 0; i < n; ++i) out.push_back(b[n - 1 - i]);
-        }
-    }
-    void u32(std::uint32_t v) { raw(&v, 4); }
-    void u64(std::uint64_t v) { raw(&v, 8); }
-    void f64(double v) { raw(&v, 8); }
-    void vec(const std::vector<double>& v) {
-        u64(v.size());
-        for (double x : v) f64(x);
-    }
-    void deq(const std::deque<double>& v) {
-        u64(v.size());
-        for (double x : v) f64(x);
-    }
-};
-
-struct Reader {
-    const std::uint8_t* p;
-    std::size_t left;
-    void raw(void* dst, std::size_t n) {
-        if (n > left) throw StateError("serialised state is truncated");
-        auto* d = static_cast<std::uint8_t*>(dst);
-        if (host_is_little_endian()) {
-            std::memcpy(d, p, n);
-        } else {
-            for (std::size_t i = 0; i < n; ++i) d[i] = p[n - 1 - i];
-        }
-        p += n;
-        left -= n;
-    }
-    std::uint32_t u32() { std::uint32_t v; raw(&v, 4); return v; }
-    std::uint64_t u64() { std::uint64_t v; raw(&v, 8); return v; }
-    double f64() { double v; raw(&v, 8); return v; }
-    std::vector<double> vec() {
-        const std::uint64_t n = u64();
-        if (n > left / 8) throw StateError("serialised state is truncated");
-        std::vector<double> v(n);
-        for (auto& x : v) x = f64();
-        return v;
-    }
-    std::deque<double> deq() {
-        const std::vector<double> v = vec();
-        return {v.begin(), v.end()};
-    }
-};
+using Writer = ByteWriter;  // little-endian, the same bytes on every host (bytes.hpp)
+using Reader = ByteReader;
 
 }  // namespace
 
@@ -108,8 +50,8 @@ std::vector<std::uint8_t> serialize(const State& s, std::uint64_t grid_key) {
     for (double x : {a.bit_position, a.top_position, a.hook_load, a.bit_weight, a.depth_of_cut, a.cutting_delay,
                      a.contact_force, a.bit_torque_capacity})
         w.f64(x);
-    w.deq(a.history_angle);
-    w.deq(a.history_position);
+    w.vec(a.history_angle);
+    w.vec(a.history_position);
     w.u64(static_cast<std::uint64_t>(a.history_first_step));
     return std::move(w.out);
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "drillstring/errors.hpp"
+#include "drillstring/hash.hpp"
 
 namespace drillstring {
 namespace {
@@ -144,24 +145,6 @@ const VariableInfo kTable[] = {
 
 constexpr std::size_t kCount = sizeof(kTable) / sizeof(kTable[0]);
 
-// FNV-1a, 64 bit.
-struct Fnv {
-    std::uint64_t h;
-    void add(const void* data, std::size_t n) {
-        const auto* p = static_cast<const unsigned char*>(data);
-        for (std::size_t i = 0; i < n; ++i) {
-            h ^= p[i];
-            h *= 1099511628211ull;
-        }
-    }
-    void add(const char* s) { add(s, std::char_traits<char>::length(s) + 1); }
-    void add(double x) {
-        char buf[40];
-        int n = std::snprintf(buf, sizeof buf, "%.17g", x);
-        add(buf, static_cast<std::size_t>(n) + 1);
-    }
-};
-
 std::string fmt_range(const VariableInfo& v) {
     std::ostringstream os;
     os.precision(10);
@@ -189,10 +172,10 @@ const VariableInfo* find_variable(std::uint32_t vr) {
 }
 
 std::string instantiation_token() {
-    Fnv a{14695981039346656037ull}, b{0x9e3779b97f4a7c15ull};
+    Fnv1a a{kFnvOffsetBasis}, b{0x9e3779b97f4a7c15ull};
     for (std::size_t i = 0; i < kCount; ++i) {
         const auto& v = kTable[i];
-        for (Fnv* f : {&a, &b}) {
+        for (Fnv1a* f : {&a, &b}) {
             f->add(v.name);
             f->add(to_string(v.causality));
             f->add(to_string(v.type));
@@ -203,12 +186,7 @@ std::string instantiation_token() {
             f->add(v.min_inclusive ? "incl" : "excl");
         }
     }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "{%08llx-%04llx-%04llx-%04llx-%012llx}",
-                  static_cast<unsigned long long>(a.h >> 32), static_cast<unsigned long long>((a.h >> 16) & 0xffff),
-                  static_cast<unsigned long long>(a.h & 0xffff), static_cast<unsigned long long>(b.h >> 48),
-                  static_cast<unsigned long long>(b.h & 0xffffffffffffull));
-    return buf;
+    return format_guid(a.h, b.h);
 }
 
 void check_range(const VariableInfo& v, double x) {

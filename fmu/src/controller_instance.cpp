@@ -5,6 +5,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "drillstring/bytes.hpp"
 #include "drillstring/errors.hpp"
 
 namespace drillstring::fmu {
@@ -16,50 +17,10 @@ std::string g17(double x) {
     return buf;
 }
 
-// --- little-endian bytes
-void put_u32(std::vector<std::uint8_t>& o, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) o.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-void put_u64(std::vector<std::uint8_t>& o, std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) o.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-void put_f64(std::vector<std::uint8_t>& o, double x) {
-    std::uint64_t b;
-    std::memcpy(&b, &x, 8);
-    put_u64(o, b);
-}
-void put_bytes(std::vector<std::uint8_t>& o, const std::vector<std::uint8_t>& b) {
-    put_u64(o, b.size());
-    o.insert(o.end(), b.begin(), b.end());
-}
-struct Reader {
-    const std::uint8_t* p;
-    std::size_t left;
-    void need(std::size_t n) const {
-        if (n > left) throw StateError("the serialized FMU state is truncated");
-    }
-    std::uint64_t u(int bytes) {
-        need(static_cast<std::size_t>(bytes));
-        std::uint64_t v = 0;
-        for (int i = 0; i < bytes; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-        p += bytes;
-        left -= static_cast<std::size_t>(bytes);
-        return v;
-    }
-    double f64() {
-        const std::uint64_t b = u(8);
-        double x;
-        std::memcpy(&x, &b, 8);
-        return x;
-    }
-    std::vector<std::uint8_t> bytes() {
-        const std::uint64_t n = u(8);
-        need(n);
-        std::vector<std::uint8_t> v(p, p + n);
-        p += n;
-        left -= n;
-        return v;
-    }
+// Little-endian, the same bytes on every host (drillstring/bytes.hpp).
+struct Reader : ByteReader {
+    Reader(const std::uint8_t* data, std::size_t size) : ByteReader{data, size, "the serialized FMU state"} {}
+    std::uint64_t u(int bytes) { return uint(bytes); }
 };
 
 constexpr char kMagic[8] = {'D', 'S', 'T', 'D', 'C', 'S', 'T', '\0'};
@@ -309,11 +270,11 @@ void ControllerInstance::set_state(const Snapshot& s) {
 }
 
 namespace {
-void write_params(std::vector<std::uint8_t>& o, const ControllerParameters& p) {
-    put_u32(o, static_cast<std::uint32_t>(controller_variable_count()));
+void write_params(ByteWriter& o, const ControllerParameters& p) {
+    o.u32(static_cast<std::uint32_t>(controller_variable_count()));
     for (std::size_t i = 0; i < controller_variable_count(); ++i) {
         const ControllerVariable& v = controller_variables()[i];
-        if (v.causality == ControllerCausality::Parameter) put_f64(o, get_controller_parameter(p, v));
+        if (v.causality == ControllerCausality::Parameter) o.f64(get_controller_parameter(p, v));
     }
 }
 ControllerParameters read_params(Reader& r) {
@@ -329,22 +290,23 @@ ControllerParameters read_params(Reader& r) {
 }  // namespace
 
 std::vector<std::uint8_t> ControllerInstance::serialize(const Snapshot& s) const {
-    std::vector<std::uint8_t> o(kMagic, kMagic + 8);
-    put_u32(o, kFormatVersion);
+    ByteWriter o;
+    o.raw(reinterpret_cast<const std::uint8_t*>(kMagic), 8);
+    o.u32(kFormatVersion);
     const std::string token = controller_instantiation_token();
-    put_bytes(o, std::vector<std::uint8_t>(token.begin(), token.end()));
-    put_u32(o, static_cast<std::uint32_t>(s.mode));
+    o.str(token);
+    o.u32(static_cast<std::uint32_t>(s.mode));
     write_params(o, s.params);
-    for (double x : {s.setpoint, s.speed, s.torque, s.start_time}) put_f64(o, x);
-    o.push_back(s.stop_defined ? 1 : 0);
-    put_f64(o, s.stop_time);
-    put_f64(o, s.time);
-    o.push_back(s.has_ctrl ? 1 : 0);
+    for (double x : {s.setpoint, s.speed, s.torque, s.start_time}) o.f64(x);
+    o.u8(s.stop_defined ? 1 : 0);
+    o.f64(s.stop_time);
+    o.f64(s.time);
+    o.u8(s.has_ctrl ? 1 : 0);
     if (s.has_ctrl) {
         write_params(o, s.ctrl_params);
-        put_bytes(o, drillstring::serialize(s.ctrl_state));
+        o.bytes(drillstring::serialize(s.ctrl_state));
     }
-    return o;
+    return std::move(o.out);
 }
 
 ControllerInstance::SnapshotPtr ControllerInstance::deserialize(const std::uint8_t* data, std::size_t size) const {

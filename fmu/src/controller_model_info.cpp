@@ -4,27 +4,10 @@
 #include <string>
 
 #include "controller_instance.hpp"
+#include "drillstring/hash.hpp"
 
 namespace drillstring::fmu {
 namespace {
-
-std::string g17(double x) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return buf;
-}
-
-struct Fnv {
-    std::uint64_t h;
-    void add(const char* s) {
-        const std::size_t n = std::strlen(s) + 1;
-        for (std::size_t i = 0; i < n; ++i) {
-            h ^= static_cast<unsigned char>(s[i]);
-            h *= 1099511628211ull;
-        }
-    }
-    void add(double x) { add(g17(x).c_str()); }
-};
 
 const char* causality_name(ControllerCausality c) {
     switch (c) {
@@ -38,8 +21,8 @@ const char* causality_name(ControllerCausality c) {
 }  // namespace
 
 std::string controller_instantiation_token() {
-    Fnv a{14695981039346656037ull}, b{0x6a09e667f3bcc908ull};
-    for (Fnv* f : {&a, &b}) {
+    drillstring::Fnv1a a{drillstring::kFnvOffsetBasis}, b{0x6a09e667f3bcc908ull};
+    for (drillstring::Fnv1a* f : {&a, &b}) {
         f->add("drillstring-fmu");
         f->add(kControllerModelIdentifier);
         for (std::size_t i = 0; i < controller_variable_count(); ++i) {
@@ -54,12 +37,7 @@ std::string controller_instantiation_token() {
             f->add(v.min_inclusive ? "[" : "(");
         }
     }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "{%08llx-%04llx-%04llx-%04llx-%012llx}",
-                  static_cast<unsigned long long>(a.h >> 32), static_cast<unsigned long long>((a.h >> 16) & 0xffff),
-                  static_cast<unsigned long long>(a.h & 0xffff), static_cast<unsigned long long>(b.h >> 48),
-                  static_cast<unsigned long long>(b.h & 0xffffffffffffull));
-    return buf;
+    return drillstring::format_guid(a.h, b.h);
 }
 
 }  // namespace drillstring::fmu

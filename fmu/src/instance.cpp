@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "case_file.hpp"
+#include "drillstring/bytes.hpp"
 #include "drillstring/errors.hpp"
 
 namespace drillstring::fmu {
@@ -59,84 +60,10 @@ bool same_parameters(const Parameters& a, const Parameters& b) {
            a.side_friction_profile.dynamic_torque == b.side_friction_profile.dynamic_torque;
 }
 
-// --- little-endian bytes, independent of the host
-struct Writer {
-    std::vector<std::uint8_t> out;
-    void u8(std::uint8_t v) { out.push_back(v); }
-    void u32(std::uint32_t v) {
-        for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-    }
-    void u64(std::uint64_t v) {
-        for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-    }
-    void f64(double x) {
-        std::uint64_t bits;
-        std::memcpy(&bits, &x, 8);
-        u64(bits);
-    }
-    void bytes(const std::uint8_t* p, std::size_t n) {
-        u64(n);
-        out.insert(out.end(), p, p + n);
-    }
-    void str(const std::string& s) { bytes(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()); }
-    void vec(const std::vector<double>& v) {
-        u64(v.size());
-        for (double x : v) f64(x);
-    }
-};
-
-struct Reader {
-    const std::uint8_t* p;
-    std::size_t left;
-    void need(std::size_t n) const {
-        if (n > left) throw StateError("the serialized FMU state is truncated");
-    }
-    std::uint8_t u8() {
-        need(1);
-        --left;
-        return *p++;
-    }
-    std::uint32_t u32() {
-        need(4);
-        std::uint32_t v = 0;
-        for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-        p += 4;
-        left -= 4;
-        return v;
-    }
-    std::uint64_t u64() {
-        need(8);
-        std::uint64_t v = 0;
-        for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-        p += 8;
-        left -= 8;
-        return v;
-    }
-    double f64() {
-        const std::uint64_t bits = u64();
-        double x;
-        std::memcpy(&x, &bits, 8);
-        return x;
-    }
-    std::vector<std::uint8_t> bytes() {
-        const std::uint64_t n = u64();
-        need(n);
-        std::vector<std::uint8_t> v(p, p + n);
-        p += n;
-        left -= n;
-        return v;
-    }
-    std::string str() {
-        const auto b = bytes();
-        return std::string(b.begin(), b.end());
-    }
-    std::vector<double> vec() {
-        const std::uint64_t n = u64();
-        if (n > left / 8) throw StateError("the serialized FMU state is truncated");
-        std::vector<double> v(n);
-        for (auto& x : v) x = f64();
-        return v;
-    }
+// Little-endian, the same bytes on every host (drillstring/bytes.hpp).
+using Writer = ByteWriter;
+struct Reader : ByteReader {
+    Reader(const std::uint8_t* data, std::size_t size) : ByteReader{data, size, "the serialized FMU state"} {}
 };
 
 constexpr char kMagic[8] = {'D', 'S', 'F', 'M', 'U', 'S', 'T', '\0'};

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "drillstring/hash.hpp"
 #include "drillstring/variables.hpp"
 
 namespace drillstring::fmu {
@@ -22,17 +23,6 @@ const LogCategoryInfo kCategories[kLogCategoryCount] = {
     {"logCalls", "Every FMI call with its arguments (verbose)"},
 };
 
-// FNV-1a, 64 bit, over NUL-terminated fields.
-struct Fnv {
-    std::uint64_t h;
-    void add(const char* s) {
-        const std::size_t n = std::strlen(s) + 1;
-        for (std::size_t i = 0; i < n; ++i) {
-            h ^= static_cast<unsigned char>(s[i]);
-            h *= 1099511628211ull;
-        }
-    }
-};
 
 }  // namespace
 
@@ -45,9 +35,9 @@ const ExtraVariable* find_extra_variable(std::uint32_t vr) {
 }
 
 std::string instantiation_token() {
-    Fnv a{14695981039346656037ull}, b{0x6a09e667f3bcc908ull};
+    drillstring::Fnv1a a{drillstring::kFnvOffsetBasis}, b{0x6a09e667f3bcc908ull};
     const std::string core = drillstring::instantiation_token();
-    for (Fnv* f : {&a, &b}) {
+    for (drillstring::Fnv1a* f : {&a, &b}) {
         f->add("drillstring-fmu");
         f->add(kModelIdentifier);
         f->add(core.c_str());
@@ -62,12 +52,7 @@ std::string instantiation_token() {
             f->add(e.start);
         }
     }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "{%08llx-%04llx-%04llx-%04llx-%012llx}",
-                  static_cast<unsigned long long>(a.h >> 32), static_cast<unsigned long long>((a.h >> 16) & 0xffff),
-                  static_cast<unsigned long long>(a.h & 0xffff), static_cast<unsigned long long>(b.h >> 48),
-                  static_cast<unsigned long long>(b.h & 0xffffffffffffull));
-    return buf;
+    return drillstring::format_guid(a.h, b.h);
 }
 
 const LogCategoryInfo& log_category(int index) { return kCategories[index]; }
