@@ -20,7 +20,7 @@ def metrics_of(cutter_ratio, t_end=60.0):
 def test_steady_drilling_never_lifts_off_and_penetrates_at_the_hoisting_speed():
     bounce, rop = metrics_of(0.1)
     assert bounce == 0.0
-    assert rop == np.float64(rop) and abs(rop - INPUTS["hoist.velocity"]) < 1e-3 * INPUTS["hoist.velocity"]
+    assert abs(rop - INPUTS["hoist.velocity"]) < 1e-3 * INPUTS["hoist.velocity"]
 
 
 def test_a_strong_axial_loop_makes_the_bit_bounce_and_it_still_drills_at_the_hoisting_speed():

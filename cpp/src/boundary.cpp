@@ -95,6 +95,13 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
     return r;
 }
 
+BitLawNode solve_bit_law_node(const BitLaw& law, const Inputs& in, double M, double R, double guess) {
+    auto f = [&](double u, double& slope) { return law.sliding_torque(u, in, slope); };
+    const NodeSolution s = solve_node(M + law.viscous(), R, law.static_capacity(in), law.sliding_at_zero(in),
+                                      law.sliding_floor(in), f, 0.0, guess);
+    return {s.omega, law.viscous() * s.omega + s.reaction};
+}
+
 std::unique_ptr<BitLaw> make_bit_law(const Parameters& p) {
     switch (static_cast<BitModel>(p.bit_model)) {
         case BitModel::VelocityWeakening:

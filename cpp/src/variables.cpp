@@ -85,7 +85,7 @@ const VariableInfo kTable[] = {
                &P::side_friction_static_coefficient, 0.0, 10.0),
     real_param("side_friction.dynamic_coefficient", "1", "Dynamic side-friction coefficient mu_d (<= mu_s)",
                &P::side_friction_dynamic_coefficient, 0.0, 10.0),
-    real_param("side_friction.transition_speed", "rad/s", "Stick band omega_c of the Coulomb inclusion",
+    real_param("side_friction.transition_speed", "rad/s", "Transition speed omega_c: side friction falls from static to dynamic over 0..omega_c (0: at once)",
                &P::side_friction_transition_speed, 0.0, 1e3),
     real_param("damping.viscous", "1/s", "Distributed viscous damping k_t", &P::damping_viscous, 0.0, 1e4),
     // --- bit

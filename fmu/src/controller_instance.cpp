@@ -11,12 +11,6 @@
 namespace drillstring::fmu {
 namespace {
 
-std::string g17(double x) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return buf;
-}
-
 // Little-endian, the same bytes on every host (drillstring/bytes.hpp).
 struct Reader : ByteReader {
     Reader(const std::uint8_t* data, std::size_t size) : ByteReader{data, size, "the serialized FMU state"} {}
@@ -48,50 +42,10 @@ void ControllerInstance::SnapshotDeleter::operator()(Snapshot* s) const { delete
 ControllerInstance::ControllerInstance(int fmi_version, std::string instance_name, std::string resource_dir,
                                        bool logging_on, LogSink sink)
     : fmi_version_(fmi_version), name_(std::move(instance_name)), resource_dir_(std::move(resource_dir)),
-      sink_(std::move(sink)) {
-    for (int i = 0; i < kLogCategoryCount; ++i) log_on_[i] = logging_on || i == kLogStatusError;
-}
-
-void ControllerInstance::log(int category, Status status, const std::string& message) const {
-    if (!sink_ || !logging(category)) return;
-    try {
-        sink_(status, log_category(category).name, message);
-    } catch (...) {
-    }
-}
-
-Status ControllerInstance::set_debug_logging(bool on, std::size_t n, const char* const* categories) {
-    if (n == 0) {
-        for (bool& b : log_on_) b = on;
-        return Status::OK;
-    }
-    if (!categories) throw FmuError("categories must not be NULL when nCategories > 0");
-    Status status = Status::OK;
-    for (std::size_t i = 0; i < n; ++i) {
-        const char* c = categories[i];
-        if (c && std::strcmp(c, "logAll") == 0) {
-            for (bool& b : log_on_) b = on;
-            continue;
-        }
-        const int k = find_log_category(c);
-        if (k < 0) {
-            log(kLogStatusWarning, Status::Warning,
-                std::string("SetDebugLogging: unknown log category '") + (c ? c : "(null)") + "' ignored");
-            status = Status::Warning;
-            continue;
-        }
-        log_on_[k] = on;
-    }
-    return status;
-}
+      log_(logging_on, std::move(sink)) {}
 
 void ControllerInstance::setup_experiment(double start_time, bool stop_defined, double stop_time) {
-    if (!std::isfinite(start_time)) throw FmuError("startTime must be finite, got " + g17(start_time));
-    if (stop_defined) {
-        if (!std::isfinite(stop_time)) throw FmuError("stopTime must be finite, got " + g17(stop_time));
-        if (stop_time < start_time)
-            throw FmuError("stopTime = " + g17(stop_time) + " is before startTime = " + g17(start_time));
-    }
+    check_experiment(start_time, stop_defined, stop_time);
     start_time_ = start_time;
     stop_defined_ = stop_defined;
     stop_time_ = stop_defined ? stop_time : 0.0;

@@ -40,9 +40,11 @@ public:
     Mode mode() const { return mode_; }
     void set_mode(Mode m) { mode_ = m; }
 
-    bool logging(int category) const { return category >= 0 && category < kLogCategoryCount && log_on_[category]; }
-    void log(int category, Status status, const std::string& message) const;
-    Status set_debug_logging(bool on, std::size_t n, const char* const* categories);
+    bool logging(int category) const { return log_.enabled(category); }
+    void log(int category, Status status, const std::string& message) const { log_.log(category, status, message); }
+    Status set_debug_logging(bool on, std::size_t n, const char* const* categories) {
+        return log_.set_debug_logging(on, n, categories);
+    }
 
     void setup_experiment(double start_time, bool stop_defined, double stop_time);
     void enter_initialization();
@@ -86,8 +88,7 @@ private:
     int fmi_version_;
     std::string name_;
     std::string resource_dir_;
-    LogSink sink_;
-    bool log_on_[kLogCategoryCount];
+    InstanceLog log_;
 
     Mode mode_ = Mode::Instantiated;
     ControllerParameters params_;

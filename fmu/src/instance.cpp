@@ -23,13 +23,62 @@ const char* to_string(Mode m) {
     return "?";
 }
 
-namespace {
-
 std::string g17(double x) {
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.17g", x);
     return buf;
 }
+
+void check_experiment(double start_time, bool stop_defined, double stop_time) {
+    if (!std::isfinite(start_time)) throw FmuError("startTime must be finite, got " + g17(start_time));
+    if (stop_defined) {
+        if (!std::isfinite(stop_time)) throw FmuError("stopTime must be finite, got " + g17(stop_time));
+        if (stop_time < start_time)
+            throw FmuError("stopTime = " + g17(stop_time) + " is before startTime = " + g17(start_time));
+    }
+}
+
+InstanceLog::InstanceLog(bool logging_on, LogSink sink) : sink_(std::move(sink)) {
+    for (int i = 0; i < kLogCategoryCount; ++i) on_[i] = logging_on || i == kLogStatusError;
+}
+
+void InstanceLog::log(int category, Status status, const std::string& message) const {
+    if (!sink_ || !enabled(category)) return;
+    try {
+        sink_(status, log_category(category).name, message);
+    } catch (...) {  // a throwing logger must not take the FMU down
+    }
+}
+
+Status InstanceLog::set_debug_logging(bool on, std::size_t n, const char* const* categories) {
+    if (n == 0) {
+        for (bool& b : on_) b = on;
+        return Status::OK;
+    }
+    if (!categories) throw FmuError("categories must not be NULL when nCategories > 0");
+    Status status = Status::OK;
+    for (std::size_t i = 0; i < n; ++i) {
+        const char* c = categories[i];
+        if (c && std::strcmp(c, "logAll") == 0) {
+            for (bool& b : on_) b = on;
+            continue;
+        }
+        const int k = find_log_category(c);
+        if (k < 0) {
+            std::string known;
+            for (int j = 0; j < kLogCategoryCount; ++j) known += std::string(j ? ", " : "") + log_category(j).name;
+            log(kLogStatusWarning, Status::Warning,
+                std::string("SetDebugLogging: unknown log category '") + (c ? c : "(null)") +
+                    "' ignored (categories: " + known + ", logAll)");
+            status = Status::Warning;
+            continue;
+        }
+        on_[k] = on;
+    }
+    return status;
+}
+
+namespace {
 
 bool same_inputs(const Inputs& a, const Inputs& b) {
     for (std::size_t i = 0; i < variable_count(); ++i) {
@@ -67,7 +116,7 @@ struct Reader : ByteReader {
 };
 
 constexpr char kMagic[8] = {'D', 'S', 'F', 'M', 'U', 'S', 'T', '\0'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;  // 2: sections carry youngs_modulus
 
 std::size_t parameter_count() {
     std::size_t n = 0;
@@ -85,7 +134,8 @@ void write_parameters(Writer& w, const Parameters& p) {
     w.u64(p.sections.size());
     for (const Section& s : p.sections) {
         w.str(s.name);
-        for (double x : {s.length, s.outer_diameter, s.inner_diameter, s.density, s.shear_modulus}) w.f64(x);
+        for (double x : {s.length, s.outer_diameter, s.inner_diameter, s.density, s.shear_modulus, s.youngs_modulus})
+            w.f64(x);
     }
     w.vec(p.side_friction_profile.depth);
     w.vec(p.side_friction_profile.static_torque);
@@ -100,7 +150,7 @@ Parameters read_parameters(Reader& r) {
         if (v.causality == Causality::Parameter) set_parameter(p, v, r.f64());
     }
     const std::uint64_t n = r.u64();
-    if (n > r.left / 48) throw StateError("the serialized FMU state is truncated");
+    if (n > r.left / 56) throw StateError("the serialized FMU state is truncated");
     for (std::uint64_t i = 0; i < n; ++i) {
         Section s;
         s.name = r.str();
@@ -109,6 +159,7 @@ Parameters read_parameters(Reader& r) {
         s.inner_diameter = r.f64();
         s.density = r.f64();
         s.shear_modulus = r.f64();
+        s.youngs_modulus = r.f64();
         p.sections.push_back(std::move(s));
     }
     p.side_friction_profile.depth = r.vec();
@@ -151,55 +202,11 @@ void Instance::SnapshotDeleter::operator()(Snapshot* s) const { delete s; }
 Instance::Instance(int fmi_version, std::string instance_name, std::string resource_dir, bool logging_on,
                    LogSink sink)
     : fmi_version_(fmi_version), name_(std::move(instance_name)), resource_dir_(std::move(resource_dir)),
-      sink_(std::move(sink)) {
-    for (int i = 0; i < kLogCategoryCount; ++i) log_on_[i] = logging_on || i == kLogStatusError;
-}
-
-// --- logging -------------------------------------------------------------------------------------------
-void Instance::log(int category, Status status, const std::string& message) const {
-    if (!sink_ || !logging(category)) return;
-    try {
-        sink_(status, log_category(category).name, message);
-    } catch (...) {  // a throwing logger must not take the FMU down
-    }
-}
-
-Status Instance::set_debug_logging(bool on, std::size_t n, const char* const* categories) {
-    if (n == 0) {
-        for (bool& b : log_on_) b = on;
-        return Status::OK;
-    }
-    if (!categories) throw FmuError("categories must not be NULL when nCategories > 0");
-    Status status = Status::OK;
-    for (std::size_t i = 0; i < n; ++i) {
-        const char* c = categories[i];
-        if (c && std::strcmp(c, "logAll") == 0) {
-            for (bool& b : log_on_) b = on;
-            continue;
-        }
-        const int k = find_log_category(c);
-        if (k < 0) {
-            std::string known;
-            for (int j = 0; j < kLogCategoryCount; ++j) known += std::string(j ? ", " : "") + log_category(j).name;
-            log(kLogStatusWarning, Status::Warning,
-                std::string("SetDebugLogging: unknown log category '") + (c ? c : "(null)") +
-                    "' ignored (categories: " + known + ", logAll)");
-            status = Status::Warning;
-            continue;
-        }
-        log_on_[k] = on;
-    }
-    return status;
-}
+      log_(logging_on, std::move(sink)) {}
 
 // --- life cycle ----------------------------------------------------------------------------------------
 void Instance::setup_experiment(double start_time, bool stop_defined, double stop_time) {
-    if (!std::isfinite(start_time)) throw FmuError("startTime must be finite, got " + g17(start_time));
-    if (stop_defined) {
-        if (!std::isfinite(stop_time)) throw FmuError("stopTime must be finite, got " + g17(stop_time));
-        if (stop_time < start_time)
-            throw FmuError("stopTime = " + g17(stop_time) + " is before startTime = " + g17(start_time));
-    }
+    check_experiment(start_time, stop_defined, stop_time);
     start_time_ = start_time;
     stop_defined_ = stop_defined;
     stop_time_ = stop_defined ? stop_time : 0.0;

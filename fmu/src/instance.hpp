@@ -58,6 +58,26 @@ struct VariableRef {
     std::string name() const;
 };
 
+// Logging of an FMU instance, shared by every model: categories switched by SetDebugLogging (logStatusError
+// on from the start), messages to the importer's callback, which must never take the FMU down.
+class InstanceLog {
+public:
+    InstanceLog(bool logging_on, LogSink sink);
+    bool enabled(int category) const { return category >= 0 && category < kLogCategoryCount && on_[category]; }
+    void log(int category, Status status, const std::string& message) const;
+    // Returns Warning (and logs it) for unknown category names, which are ignored.
+    Status set_debug_logging(bool on, std::size_t n, const char* const* categories);
+
+private:
+    LogSink sink_;
+    bool on_[kLogCategoryCount];
+};
+
+// Shortest exact decimal form of x, for messages.
+std::string g17(double x);
+// setupExperiment / enterInitializationMode arguments: throws FmuError naming the bad one.
+void check_experiment(double start_time, bool stop_defined, double stop_time);
+
 class Instance {
 public:
     // `fmi_version` (2 or 3) only chooses the type names used in messages and whether vr 0 is `time`.
@@ -69,10 +89,12 @@ public:
     void set_mode(Mode m) { mode_ = m; }
 
     // --- logging
-    bool logging(int category) const { return category >= 0 && category < kLogCategoryCount && log_on_[category]; }
-    void log(int category, Status status, const std::string& message) const;
+    bool logging(int category) const { return log_.enabled(category); }
+    void log(int category, Status status, const std::string& message) const { log_.log(category, status, message); }
     // Returns Warning (and logs it) for unknown category names, which are ignored.
-    Status set_debug_logging(bool on, std::size_t n, const char* const* categories);
+    Status set_debug_logging(bool on, std::size_t n, const char* const* categories) {
+        return log_.set_debug_logging(on, n, categories);
+    }
 
     // --- life cycle
     void setup_experiment(double start_time, bool stop_defined, double stop_time);
@@ -128,8 +150,7 @@ private:
     int fmi_version_;
     std::string name_;
     std::string resource_dir_;  // native path with a trailing '/', or empty
-    LogSink sink_;
-    bool log_on_[kLogCategoryCount];
+    InstanceLog log_;
 
     Mode mode_ = Mode::Instantiated;
     Parameters params_;      // as set through the FMI variables

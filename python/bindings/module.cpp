@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "drillstring/boundary.hpp"
 #include "drillstring/errors.hpp"
 #include "drillstring/modes.hpp"
 #include "drillstring/run.hpp"
@@ -338,6 +339,21 @@ PYBIND11_MODULE(_core, m) {
         return out;
     });
     m.def("instantiation_token", &instantiation_token);
+    m.def(
+        "bit_law_node",
+        [](const py::dict& params, double M, double R, double weight, double guess) {
+            if (!(M > 0.0) || !std::isfinite(M)) throw py::value_error("M: must be finite and > 0");
+            if (!std::isfinite(R)) throw py::value_error("R: must be finite");
+            Parameters p = parameters_from(params, py::none(), py::none());
+            Inputs in;
+            in.weight_on_bit = weight;
+            validate(in);
+            const BitLawNode n = solve_bit_law_node(*make_bit_law(p), in, M, R, guess);
+            return py::make_tuple(n.omega, n.torque);
+        },
+        py::arg("parameters"), py::arg("M"), py::arg("R"), py::arg("weight"), py::arg("guess") = -1.0,
+        "Solve (M + c_b)·ω + Q_bit(ω) = R for the bit law of `parameters` (bit.model) at this weight on bit: "
+        "(ω, bit torque). The node the reduced models use.");
     m.def("state_format_version", []() { return kStateFormatVersion; });
 
     m.def(

@@ -6,9 +6,7 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
-from typing import List, Optional
 
 from . import fmu
 
@@ -51,22 +49,3 @@ def run_export(args) -> int:
     size = path.stat().st_size
     print(f"wrote {path} ({args.model}, FMI {args.fmi_version}.0 Co-Simulation, {size / 1e6:.1f} MB)")
     return 0
-
-
-def main(argv: Optional[List[str]] = None) -> int:
-    """Standalone entry point (``python -m drillstring.fmu_cli fmu export ...``)."""
-    parser = argparse.ArgumentParser(prog="drillstring")
-    add_subparser(parser.add_subparsers(dest="command", metavar="COMMAND"))
-    args = parser.parse_args(argv)
-    if getattr(args, "func", None) is None:
-        parser.print_help()
-        return 2
-    try:
-        return int(args.func(args) or 0)
-    except (ValueError, OSError) as e:
-        print(f"drillstring: error: {e}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -9,7 +9,6 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import List, Optional
 
 DESCRIPTION = """\
 Run a sweep (a [sweep] table over a base case file; docs/analysis.md) and write into --out:
@@ -71,21 +70,3 @@ def run_map(args) -> int:
             first = next(e for s, e in zip(st, err) if s == "failed")
             print(f"  first failure: {first}")
     return 0
-
-
-def main(argv: Optional[List[str]] = None) -> int:
-    parser = argparse.ArgumentParser(prog="drillstring")
-    add_subparser(parser.add_subparsers(dest="command", metavar="COMMAND"))
-    args = parser.parse_args(argv)
-    if getattr(args, "func", None) is None:
-        parser.print_help()
-        return 2
-    try:
-        return int(args.func(args) or 0)
-    except (ValueError, OSError) as e:
-        print(f"drillstring: error: {e}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

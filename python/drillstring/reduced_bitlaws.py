@@ -2,9 +2,9 @@
 
 - :class:`VelocityWeakeningBit`: the bit torque of seed 002 (Navarro-López & Cortés 2007),
   ``T = c_b·ω + W·R_b·μ_b(ω)·sgn ω``, ``μ_b(u) = μ_c + (μ_s − μ_c)·exp(−γ·u)``, set-valued at ``ω = 0``
-  (stuck while ``|T| ≤ W·R_b·μ_s``): the same law as ``bit.model`` 1 of the core, with the same
-  parameter names, and the same node solve (:meth:`VelocityWeakeningBit.solve_node`), so the reduced
-  models (:mod:`drillstring.reduced`) and the distributed solver share it.
+  (stuck while ``|T| ≤ W·R_b·μ_s``): ``bit.model`` 1 of the core, with the same parameter names; its
+  node solve (:meth:`VelocityWeakeningBit.solve_node`) is the core's, so the reduced models
+  (:mod:`drillstring.reduced`) and the distributed solver share one law.
 - :class:`WOBLaw`: ``W(ω) = K_w·|ω| + W_0`` (seed 002, after Navarro & Suárez 2004): less weight on bit
   as the bit slows down, never below the floor ``W_0``. :func:`wob_closed_loop` runs it against a
   :class:`drillstring.Simulator` (torsional-only mode, driving the input ``bit.weight_on_bit`` from the
@@ -20,6 +20,7 @@ from typing import Dict, Mapping, Optional
 
 import numpy as np
 
+from . import _core
 from .table import check_parameters, defaults
 
 __all__ = ["VelocityWeakeningBit", "WOBLaw", "wob_closed_loop"]
@@ -45,6 +46,10 @@ class VelocityWeakeningBit:
         self.mu_coulomb = _check("bit.coulomb_friction_coefficient", mu_coulomb)
         self.decay = _check("bit.friction_decay", decay)
         self.viscous = _check("bit.viscous_damping", viscous)
+        self._parameters = {"bit.model": 1, "bit.radius": self.radius,
+                            "bit.static_friction_coefficient": self.mu_static,
+                            "bit.coulomb_friction_coefficient": self.mu_coulomb, "bit.friction_decay": self.decay,
+                            "bit.viscous_damping": self.viscous}
 
     @classmethod
     def from_parameters(cls, parameters: Optional[Mapping[str, float]] = None) -> "VelocityWeakeningBit":
@@ -52,51 +57,13 @@ class VelocityWeakeningBit:
         return cls(p["bit.radius"], p["bit.static_friction_coefficient"], p["bit.coulomb_friction_coefficient"],
                    p["bit.friction_decay"], p["bit.viscous_damping"])
 
-    def friction(self, u: float, weight: float):
-        """Sliding friction torque magnitude at speed ``u > 0`` and its slope."""
-        e = math.exp(-self.decay * u)
-        wr = weight * self.radius
-        return wr * (self.mu_coulomb + (self.mu_static - self.mu_coulomb) * e), -wr * (self.mu_static - self.mu_coulomb) * self.decay * e
-
-    def torque(self, omega: float, weight: float) -> float:
-        """``T(ω)`` for ``ω ≠ 0`` (at ``ω = 0`` the torque is the reaction of the node solve)."""
-        if omega == 0.0:
-            return 0.0
-        return self.viscous * omega + math.copysign(self.friction(abs(omega), weight)[0], omega)
-
     def solve_node(self, M: float, R: float, weight: float, guess: float = -1.0):
-        """Solve ``(M + c_b)·ω + Q = R`` with ``Q`` the set-valued friction; returns ``(ω, bit torque)``.
+        """Solve ``(M + c_b)·ω + Q = R`` with ``Q`` the set-valued bit friction; returns ``(ω, bit torque)``.
 
-        The static capacity equals the sliding torque at ``0+`` (``μ_b(0) = μ_s``), so the node is stuck
-        exactly when ``|R| ≤ W·R_b·μ_s`` (memoryless), as in the core.
+        The core's own bit node (``_core.bit_law_node``): the static capacity equals the sliding torque at
+        ``0+`` (``μ_b(0) = μ_s``), so the node is stuck exactly when ``|R| ≤ W·R_b·μ_s``.
         """
-        m = M + self.viscous
-        cap = weight * self.radius * self.mu_static
-        if abs(R) <= cap:
-            return 0.0, R
-        s = 1.0 if R > 0 else -1.0
-        r = abs(R)
-        lo, hi = 0.0, max(0.0, (r - weight * self.radius * min(self.mu_static, self.mu_coulomb)) / m)
-        u = guess if 0.0 < guess < hi else hi
-        for _ in range(100):
-            f, df = self.friction(u, weight)
-            g = m * u + f - r
-            if g == 0.0:
-                break
-            if g > 0:
-                hi = u
-            else:
-                lo = u
-            dg = m + df
-            nxt = u - g / dg if dg > 0 else 0.5 * (lo + hi)
-            if not (lo <= nxt <= hi):
-                nxt = 0.5 * (lo + hi)
-            if abs(nxt - u) <= 4e-16 * abs(u) or hi - lo <= 4e-16 * hi:
-                u = nxt
-                break
-            u = nxt
-        omega = s * u
-        return omega, self.viscous * omega + s * self.friction(u, weight)[0]
+        return _core.bit_law_node(self._parameters, M, R, weight, guess)
 
 
 class WOBLaw:

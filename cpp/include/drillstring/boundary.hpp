@@ -22,6 +22,15 @@ struct EndNodeResult {
 EndNodeResult solve_top(const Parameters& p, const Grid& g, const Inputs& in, double beta_in, double omega_prev,
                         double wave_torque_prev);
 
+// A node carrying only the bit law (no side friction): (M + c_b)·ω + Q_bit(ω) = R, Q_bit set-valued at 0.
+// The reduced models (the neutral-type delay model) solve their bit with it, so they share the core's law.
+// Returns ω and the bit torque c_b·ω + Q_bit.
+struct BitLawNode {
+    double omega;
+    double torque;
+};
+BitLawNode solve_bit_law_node(const BitLaw& law, const Inputs& in, double M, double R, double guess);
+
 // alpha_in: invariant arriving at node N from segment N−1.
 EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, const Inputs& in, double alpha_in,
                         double omega_prev, double wave_torque_prev);

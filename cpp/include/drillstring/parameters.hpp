@@ -56,7 +56,7 @@ struct Parameters {
     double mud_density = 1200.0;    // kg/m³
     double side_friction_static_coefficient = 0.3;
     double side_friction_dynamic_coefficient = 0.25;
-    double side_friction_transition_speed = 0.0;  // rad/s, stick band ω_c (0: exact Coulomb, no band needed)
+    double side_friction_transition_speed = 0.0;  // rad/s, ω_c: friction static → dynamic over 0..ω_c (0: at once)
     double damping_viscous = 0.0;  // 1/s, k_t
     // Bit-rock interaction
     int bit_model = static_cast<int>(BitModel::None);
