@@ -4,7 +4,6 @@ import io
 import json
 import subprocess
 import sys
-import types
 from pathlib import Path
 
 import numpy as np
@@ -127,19 +126,15 @@ def test_help_explains_the_commands(capsys):
     assert cli.main([]) == 2  # no command: help and a usage exit code
 
 
-def test_other_modules_can_register_subcommands(monkeypatch, capsys):
-    plugin = types.ModuleType("drillstring_test_plugin")
-
-    def add_subparser(subparsers):
-        p = subparsers.add_parser("hello", help="say hello")
-        p.add_argument("--who", default="world")
-        p.set_defaults(func=lambda args: print(f"hello {args.who}") or 0)
-
-    plugin.add_subparser = add_subparser
-    monkeypatch.setitem(sys.modules, "drillstring_test_plugin", plugin)
-    monkeypatch.setattr(cli, "PLUGIN_MODULES", ("drillstring_test_plugin", "drillstring_no_such_plugin"))
-    assert cli.main(["hello", "--who", "driller"]) == 0
-    assert capsys.readouterr().out.strip() == "hello driller"
+def test_every_command_group_is_on_the_parser(capsys):
+    # simulate, variables, fmu, cosim and map are wired into the parser directly, none looked up at run time
+    assert [c.__name__.rsplit(".", 1)[-1] for c in cli.COMMANDS] == ["simulate", "variables", "fmu", "cosim", "map"]
+    with pytest.raises(SystemExit) as info:
+        cli.main(["--help"])
+    assert info.value.code == 0
+    text = capsys.readouterr().out
+    for command in ("simulate", "variables", "fmu", "cosim", "map"):
+        assert command in text
 
 
 def test_progress_bar_prints_deciles_when_forced_on_a_pipe():

@@ -139,7 +139,7 @@ def test_perturbed_start_growth_matches_linear_sign(tmp_path):
 def test_sweep_file_errors(tmp_path):
     p = write_sweep(tmp_path)
     p.write_text(p.read_text().replace("metrics =", "metrix ="))
-    with pytest.raises(ValueError, match=r"sweep.metrix: unknown key"):
+    with pytest.raises(ValueError, match=r"unknown key 'sweep.metrix'.*did you mean 'metrics'"):
         load_sweep(p)
     p = write_sweep(tmp_path, second="bit.speed")
     with pytest.raises(ValueError, match="'bit.speed' is an output"):

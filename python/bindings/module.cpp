@@ -320,7 +320,9 @@ PYBIND11_MODULE(_core, m) {
         }
     });
 
-    void ds_register_controllers(py::module_&); ds_register_controllers(m);  // issue 4: bindings/controllers.cpp
+    // The top-drive controllers and the WOB law have their own translation unit (bindings/controllers.cpp).
+    void ds_register_controllers(py::module_&);
+    ds_register_controllers(m);
     m.def("variable_table", []() {
         py::list out;
         for (std::size_t i = 0; i < variable_count(); ++i) {

@@ -9,6 +9,14 @@ Quick start::
 
 Names (``drillstring.variables()``) are the public contract shared with the CLI and the FMU; every
 value is SI (rad/s, N·m, m, kg, s); RPM only in plots and summaries (``drillstring.metrics.rpm``).
+
+The package by feature: ``simulate`` (:mod:`.run`, one whole run in the core) and ``Simulator``
+(:mod:`.simulator`, stepped from Python) over the compiled core ``_core``; case files (:mod:`.case`);
+the variable table (:mod:`.table`); results (:mod:`.result`, on :mod:`.timeseries`); top-drive
+controllers and closed loops (:mod:`.controllers`, :mod:`.reflectivity`); reduced models and bit laws
+(:mod:`.reduced`); FMUs (:mod:`.fmu`) and co-simulation (:mod:`.cosim`, with its SSP, container and
+pythonfmu exports); frequency-domain analysis (:mod:`.analysis`); sweeps on Dask (:mod:`.sweep`); the
+``drillstring`` command (:mod:`.cli`).
 """
 
 from . import _core  # noqa: F401  (the compiled extension; imported first so failures are clear)
@@ -18,7 +26,7 @@ from . import analysis  # frequency-domain analysis and linear stability (docs/a
 from .case import Case, CaseError, load_case
 from .geometry import Section, natural_frequencies, sections_of
 from .result import Profiles, Result
-from .simulation import simulate
+from .run import simulate
 from .simulator import Simulator
 from .table import (UnknownNameError, Variable, defaults, input_names, output_names, parameter_names, units,
                     variable, variables)

@@ -44,19 +44,15 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 from . import _core
 from .geometry import SECTION_KEYS, Section
+from .result import Result
 from .table import INPUT, PARAMETER, check_name, check_number, check_parameters, variable
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised on Python < 3.11 only
-    import tomli as tomllib
+from .tomlfile import check_keys, read_toml
 
 CASE_KEYS = ("name", "source", "description", "t_end", "output_interval", "analysis_window")
 TABLES = ("case", "parameters", "inputs", "sections", "side_friction_profile", "output")
@@ -88,7 +84,7 @@ class Case:
     profile_times: Optional[List[float]] = None
 
     # --- checks ------------------------------------------------------------------------------------
-    def validate(self) -> "Case":
+    def validate(self) -> Case:
         """Check everything the run would check, without running; returns ``self``.
 
         Raises ``ValueError`` naming the offending key. Building the core here is cheap (it only
@@ -135,16 +131,16 @@ class Case:
         return self
 
     # --- running -----------------------------------------------------------------------------------
-    def run(self, progress=False):
+    def run(self, progress: Any = False) -> Result:
         """Run the case with :func:`drillstring.simulate` (``progress`` as there); returns its Result."""
-        from .simulation import simulate
+        from .run import simulate
 
         return simulate(self.parameters, self.t_end, self.output_interval,
                         self.core_inputs(), sections=self.sections,
                         side_friction_profile=self.side_friction_profile, profile_times=self.profile_times,
                         progress=progress)
 
-    def core_inputs(self) -> Dict[str, object]:
+    def core_inputs(self) -> Dict[str, Any]:
         """Inputs as ``simulate`` takes them (schedules as ``(times, values)`` pairs)."""
         return {k: ((v["times"], v["values"]) if isinstance(v, Mapping) else v) for k, v in self.inputs.items()}
 
@@ -158,7 +154,7 @@ class Case:
             return None
         return (float(a), float(min(b, end)))
 
-    def with_overrides(self, overrides: Mapping[str, float]) -> "Case":
+    def with_overrides(self, overrides: Mapping[str, float]) -> Case:
         """A copy with parameters or inputs set to constants (what ``--set NAME=VALUE`` does)."""
         params = dict(self.parameters)
         inputs = dict(self.inputs)
@@ -190,16 +186,16 @@ class Case:
                 lines.append(f"{_str(name)} = {_num(value)}")
         if self.inputs:
             lines += ["", "[inputs]"]
-            for name, value in self.inputs.items():
-                if isinstance(value, Mapping):
-                    text = f"{{ times = {_array(value['times'])}, values = {_array(value['values'])} }}"
+            for name, given in self.inputs.items():
+                if isinstance(given, Mapping):
+                    text = f"{{ times = {_array(given['times'])}, values = {_array(given['values'])} }}"
                 else:
-                    text = _num(value)
+                    text = _num(given)
                 lines.append(f"{_str(name)} = {text}")
         for s in self.sections or []:
             lines += ["", "[[sections]]"]
-            for key, value in s.to_dict().items():
-                lines.append(f"{key} = {_str(value) if isinstance(value, str) else _num(value)}")
+            for key, item in s.to_dict().items():
+                lines.append(f"{key} = {_str(item) if isinstance(item, str) else _num(item)}")
         if self.side_friction_profile is not None:
             lines += ["", "[side_friction_profile]"]
             for key in PROFILE_KEYS:
@@ -240,15 +236,7 @@ def _array(xs) -> str:
 def load_case(path: Union[str, Path]) -> Case:
     """Read and validate a case file; errors are :class:`CaseError` naming the file and key."""
     path = Path(path)
-    try:
-        with path.open("rb") as f:
-            doc = tomllib.load(f)
-    except FileNotFoundError:
-        raise CaseError(f"{path}: no such case file") from None
-    except OSError as e:
-        raise CaseError(f"{path}: cannot read ({e.strerror or e})") from None
-    except tomllib.TOMLDecodeError as e:
-        raise CaseError(f"{path}: not valid TOML ({e})") from None
+    doc = read_toml(path, "case file", CaseError)
     try:
         return case_from_dict(doc)
     except ValueError as e:
@@ -257,11 +245,11 @@ def load_case(path: Union[str, Path]) -> Case:
 
 def case_from_dict(doc: Mapping) -> Case:
     """Build and validate a :class:`Case` from the parsed TOML document."""
-    _only(doc, TABLES, "table", "")
+    check_keys(doc, TABLES, "", "table")
     head = doc.get("case")
     if not isinstance(head, Mapping):
         raise ValueError("missing [case] table (with at least name and t_end)")
-    _only(head, CASE_KEYS, "key", "case.")
+    check_keys(head, CASE_KEYS, "case.")
     for key in ("name", "t_end"):
         if key not in head:
             raise ValueError(f"case.{key}: missing")
@@ -270,10 +258,10 @@ def case_from_dict(doc: Mapping) -> Case:
             raise ValueError(f"case.{key}: must be a string")
 
     params = _table(doc, "parameters")
-    inputs = {}
+    inputs: Dict[str, InputValue] = {}
     for name, value in _table(doc, "inputs").items():
         if isinstance(value, Mapping):
-            _only(value, ("times", "values"), "key", f"inputs.{name}.")
+            check_keys(value, ("times", "values"), f"inputs.{name}.")
             inputs[name] = {k: _numbers(value.get(k), f"inputs.{name}.{k}") for k in ("times", "values")}
         else:
             inputs[name] = value
@@ -285,17 +273,17 @@ def case_from_dict(doc: Mapping) -> Case:
             raise ValueError("sections: write each section as an [[sections]] table")
         sections = []
         for i, s in enumerate(raw):
-            _only(s, SECTION_KEYS, "key", f"sections[{i}].")
+            check_keys(s, SECTION_KEYS, f"sections[{i}].")
             sections.append(Section.from_dict(s, where=f"sections[{i}]"))
 
     friction = None
     if "side_friction_profile" in doc:
         raw = _table(doc, "side_friction_profile")
-        _only(raw, PROFILE_KEYS, "key", "side_friction_profile.")
+        check_keys(raw, PROFILE_KEYS, "side_friction_profile.")
         friction = {k: _numbers(raw.get(k), f"side_friction_profile.{k}") for k in PROFILE_KEYS}
 
     output = _table(doc, "output")
-    _only(output, OUTPUT_KEYS, "key", "output.")
+    check_keys(output, OUTPUT_KEYS, "output.")
     profile_times = _numbers(output["profile_times"], "output.profile_times") if "profile_times" in output else None
 
     window = head.get("analysis_window")
@@ -307,14 +295,6 @@ def case_from_dict(doc: Mapping) -> Case:
                 profile_times=profile_times)
     case.parameters = check_parameters(case.parameters)
     return case.validate()
-
-
-def _only(d, allowed, what: str, prefix: str) -> None:
-    if not isinstance(d, Mapping):
-        raise ValueError(f"{prefix.rstrip('.') or 'document'}: must be a table")
-    for key in d:
-        if key not in allowed:
-            raise ValueError(f"unknown {what} '{prefix}{key}' (allowed: {', '.join(allowed)})")
 
 
 def _table(doc: Mapping, name: str) -> Mapping:

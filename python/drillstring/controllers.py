@@ -32,22 +32,24 @@ from __future__ import annotations
 
 import math
 import time as _time
-from typing import Callable, Dict, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Protocol, Tuple, Type, Union
 
 import numpy as np
 
 from . import _core, metrics
+from .core_types import ControllerTuningDict, TableRowDict
 from .geometry import natural_frequencies, sections_of
-from .table import check_parameters, output_names
+from .table import check_parameters, output_names, units
+from .timeseries import TimeSeries
 
 MEASUREMENTS = ("setpoint.speed", "measured.speed", "measured.torque")
 TYPES = {0: "StiffPI", 1: "SoftTorque", 2: "ZTorque"}
 
 
-def controller_variables() -> list:
+def controller_variables() -> List[TableRowDict]:
     """The controller's variables (the TopDriveController FMU's table): name, causality, type, unit,
     description, start, min, max, min_inclusive."""
-    return [dict(v) for v in _core.controller_variables()]
+    return [TableRowDict(**v) for v in _core.controller_variables()]
 
 
 def _measurement(measurements: Mapping[str, float], name: str) -> float:
@@ -109,7 +111,7 @@ class Controller:
                 "fundamental_frequency": float(w1 / (2.0 * math.pi))}
 
     @classmethod
-    def for_string(cls, parameters: Optional[dict] = None, sections=None, **kwargs) -> "Controller":
+    def for_string(cls, parameters: Optional[dict] = None, sections=None, **kwargs) -> Controller:
         """The controller with its published tuning for the string of ``parameters``/``sections``:
         ζ_p of the top section, ``topdrive.inertia``, and (SoftTorque) f_c = the fundamental frequency."""
         props = cls.string_properties(parameters, sections)
@@ -145,9 +147,9 @@ class Controller:
         return dict(self._core.parameters())
 
     @property
-    def tuning(self) -> Dict[str, float]:
+    def tuning(self) -> ControllerTuningDict:
         """Gains and filter coefficients in use: kp, ki, lowpass/highpass coefficients, delay_samples."""
-        return dict(self._core.tuning())
+        return ControllerTuningDict(**self._core.tuning())
 
     @property
     def pipe_impedance(self) -> float:
@@ -172,7 +174,7 @@ class Controller:
     def deserialize_state(self, data: bytes) -> None:
         self._core.deserialize_state(bytes(data))
 
-    def copy(self) -> "Controller":
+    def copy(self) -> Controller:
         twin = Controller.__new__(type(self))
         twin._core = _core.Controller(self.parameters)
         twin._core.set_state(self._core.get_state())
@@ -249,11 +251,18 @@ class ZTorque(Controller):
 
 def from_parameters(parameters: Mapping[str, float]) -> Controller:
     """A controller from ``controller.*`` parameters (the FMU's start values), of the class of its type."""
-    kind = int(parameters.get("controller.type", 0)) if not isinstance(parameters.get("controller.type", 0), bool) else -1
-    cls = {0: StiffPI, 1: SoftTorque, 2: ZTorque}.get(kind, Controller)
+    given = parameters.get("controller.type", 0)
+    kind = -1 if isinstance(given, bool) else int(given)
+    cls: Type[Controller] = {0: StiffPI, 1: SoftTorque, 2: ZTorque}.get(kind, Controller)
     obj = cls.__new__(cls)
     Controller.__init__(obj, parameters)
     return obj
+
+
+class StepController(Protocol):
+    """What a controller is to :func:`closed_loop` and ``drillstring.cosim``: ``step(t, measurements)``."""
+
+    def step(self, t: float, measurements: Mapping[str, float]) -> float: ...
 
 
 class CallableController:
@@ -268,7 +277,7 @@ class CallableController:
         return self.function(t, measurements)
 
 
-def as_controller(obj) -> object:
+def as_controller(obj: Any) -> StepController:
     """``obj`` if it has a ``step`` method, a :class:`CallableController` if it is callable; else ValueError."""
     if hasattr(obj, "step") and callable(obj.step):
         return obj
@@ -277,7 +286,7 @@ def as_controller(obj) -> object:
     raise ValueError(f"controller: must have a step(t, measurements) method or be callable, got {type(obj).__name__}")
 
 
-def _torque_of(controller, t: float, measurements: Mapping[str, float]) -> float:
+def _torque_of(controller: StepController, t: float, measurements: Mapping[str, float]) -> float:
     u = controller.step(t, measurements)
     try:
         u = float(u)
@@ -289,7 +298,7 @@ def _torque_of(controller, t: float, measurements: Mapping[str, float]) -> float
 
 
 # --- schedules -----------------------------------------------------------------------------------------
-def schedule(value, name: str) -> Callable[[float], float]:
+def schedule(value: Any, name: str) -> Callable[[float], float]:
     """A constant, a pair ``(times, values)`` (piecewise linear, constant beyond the ends) or a callable
     ``f(t)`` as a function of time."""
     if callable(value):
@@ -316,35 +325,21 @@ def schedule(value, name: str) -> Callable[[float], float]:
     return lambda t: c
 
 
-class ClosedLoopResult:
+class ClosedLoopResult(TimeSeries):
     """Time series of a closed-loop run at the communication points: ``res["bit.speed"]``, ``res.time``.
 
     Columns: ``setpoint.speed``, ``motor_torque`` (applied over the following step) and every output of
-    the string (``topdrive.speed``, ``topdrive.torque``, ``bit.speed``, ...).
+    the string (``topdrive.speed``, ``topdrive.torque``, ``bit.speed``, ...); ``dt`` is the solver's step,
+    ``wall_time`` the seconds the run took.
     """
 
-    def __init__(self, time, data: Dict[str, np.ndarray], dt: float, wall_time: float):
-        self.time = np.asarray(time)
-        self._data = data
+    def __init__(self, time: Any, data: Mapping[str, Any], dt: float, wall_time: float):
+        super().__init__(time, data, units={"setpoint.speed": "rad/s", "motor_torque": "N.m",
+                                            **{n: u for n, u in units().items() if n in data}})
         self.dt = dt
         self.wall_time = wall_time
 
-    def __getitem__(self, name: str) -> np.ndarray:
-        if name == "time":
-            return self.time
-        try:
-            return self._data[name]
-        except KeyError:
-            raise KeyError(f"no column '{name}' (have: {', '.join(self._data)})") from None
-
-    def __contains__(self, name) -> bool:
-        return name == "time" or name in self._data
-
-    @property
-    def names(self):
-        return list(self._data)
-
-    def summary(self, window=None) -> Dict[str, float]:
+    def summary(self, window: Optional[Tuple[float, float]] = None) -> Dict[str, float]:
         mask = metrics.window_mask(self.time, window)
         bit = self["bit.speed"][mask]
         return {"stick_slip_severity": metrics.stick_slip_severity(bit),
@@ -411,7 +406,7 @@ def closed_loop(controller, parameters: Optional[dict] = None, *, t_end: float, 
     steps = int(math.floor((t_end - sim.time) / dt / n + 1e-9))
     rows = np.empty((steps + 1, len(outs) + 2))
     times = np.empty(steps + 1)
-    report = (lambda f: True)
+    report: Callable[[float], object] = (lambda f: True)
     if progress is True:
         from .progress import ProgressBar
         report = ProgressBar(t_end, force=True)

@@ -16,7 +16,7 @@ See docs/fmu.md for the variables, the time semantics, the state and the case-fi
 
 Two more models over the same glue: ``model="TopDriveController"`` (the top-drive controllers of
 :mod:`drillstring.controllers`) and ``model="WobController"`` (the WOB law of seed 002,
-``W = wob.gain·|measured.bit_speed| + wob.floor``, :class:`drillstring.reduced_bitlaws.WOBLaw`; see
+``W = wob.gain·|measured.bit_speed| + wob.floor``, :class:`drillstring.reduced.WOBLaw`; see
 docs/controllers.md); :func:`wob_start_values` gives the start values that make it a given ``WOBLaw``.
 """
 
@@ -24,20 +24,21 @@ from __future__ import annotations
 
 import os
 import shutil
-import tempfile
 import zipfile
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Tuple, Union
+from typing import Any, Dict, List, Optional, Tuple, Union
+
+from .atomic import write_atomically
 
 # Models shipped as FMUs: the string, the top-drive controllers (drillstring.controllers) and the WOB law
-# of seed 002 (drillstring.reduced_bitlaws.WOBLaw).
+# of seed 002 (drillstring.reduced.WOBLaw).
 MODELS: Tuple[str, ...] = ("DrillString", "TopDriveController", "WobController")
 FMI_VERSIONS: Tuple[int, ...] = (2, 3)
 
 _DATA_DIR = Path(__file__).resolve().parent / "fmu_data"
 
 
-def _check(fmi_version, model: str) -> int:
+def _check(fmi_version: Any, model: str) -> int:
     try:
         version = int(fmi_version)
     except (TypeError, ValueError):
@@ -82,30 +83,11 @@ def export(path: Union[str, os.PathLike], fmi_version: int = 2, model: str = "Dr
     return write_atomically(target, lambda tmp: shutil.copyfile(source, tmp))
 
 
-def write_atomically(target: Path, write: Callable[[str], object]) -> Path:
-    """Make ``target`` by ``write(tmp)`` into a temporary file beside it, then rename: a reader never sees
-    half a file, and a failed write leaves nothing behind. Missing parent directories are created."""
-    target = Path(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=str(target.parent))
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return target
-
-
-def wob_start_values(law=None, *, gain: Optional[float] = None, floor: Optional[float] = None,
+def wob_start_values(law: Any = None, *, gain: Optional[float] = None, floor: Optional[float] = None,
                      period: Optional[float] = None) -> Dict[str, float]:
     """Start values of the WobController FMU: ``{"wob.gain": ..., "wob.floor": ..., "wob.period": ...}``.
 
-    From a :class:`drillstring.reduced_bitlaws.WOBLaw` (anything with ``gain``, ``floor``, ``period``)
+    From a :class:`drillstring.reduced.WOBLaw` (anything with ``gain``, ``floor``, ``period``)
     and/or the keywords (which override it); values are checked against the FMU's table (``ValueError``
     naming the parameter and its range), names not given are left out (the FMU's defaults apply).
     """
@@ -130,4 +112,5 @@ def model_description(fmi_version: int = 2, model: str = "DrillString") -> str:
         return z.read("modelDescription.xml").decode("utf-8")
 
 
-__all__ = ["FMI_VERSIONS", "MODELS", "available", "export", "model_description", "packaged_fmu", "wob_start_values"]
+__all__ = ["FMI_VERSIONS", "MODELS", "available", "export", "model_description", "packaged_fmu", "wob_start_values",
+           "write_atomically"]

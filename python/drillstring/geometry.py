@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, Iterable, List, Optional, Sequence, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
 from . import _core
+from .core_types import SectionDict
 from .table import check_number, check_parameters
 
 SECTION_KEYS = ("name", "length", "outer_diameter", "inner_diameter", "density", "shear_modulus",
@@ -57,7 +58,7 @@ class Section:
         return d
 
     @classmethod
-    def from_dict(cls, d: dict, where: str = "section") -> "Section":
+    def from_dict(cls, d: Mapping[str, Any], where: str = "section") -> Section:
         """Build from a dict; unknown keys are errors (derived keys of ``sections_of`` are ignored)."""
         if not isinstance(d, dict):
             raise ValueError(f"{where}: must be a table/dict, got {type(d).__name__}")
@@ -74,7 +75,7 @@ class Section:
         return cls(name=name, **num)
 
 
-SectionLike = Union[Section, dict]
+SectionLike = Union[Section, Mapping[str, Any]]  # a Section, or a dict of its keys (also sections_of rows)
 
 
 def section_dicts(sections: Optional[Iterable[SectionLike]]) -> Optional[List[dict]]:
@@ -93,7 +94,24 @@ def section_dicts(sections: Optional[Iterable[SectionLike]]) -> Optional[List[di
     return out
 
 
-def sections_of(parameters: Optional[dict] = None, sections: Optional[Sequence[SectionLike]] = None) -> List[dict]:
+def side_friction_dict(profile: Optional[Mapping[str, Sequence[float]]]) -> Optional[Dict[str, List[float]]]:
+    """A side-friction profile ``{depth, static, dynamic}`` [m, N·m/m, N·m/m] as float lists."""
+    if profile is None:
+        return None
+    if not isinstance(profile, Mapping):
+        raise ValueError("side_friction_profile: must be a dict with 'depth', 'static' and 'dynamic'")
+    # The core checks the keys, lengths and monotonicity and names what is wrong.
+    out: Dict[str, List[float]] = {}
+    for key, values in profile.items():
+        try:
+            out[key] = [float(x) for x in np.atleast_1d(np.asarray(values, dtype=float))]
+        except (TypeError, ValueError):
+            raise ValueError(f"side_friction_profile.{key}: must be a sequence of numbers") from None
+    return out
+
+
+def sections_of(parameters: Optional[dict] = None,
+                sections: Optional[Sequence[SectionLike]] = None) -> List[SectionDict]:
     """The sections a parameter set describes, top first, as the solver will use them.
 
     Each dict has the geometry (``name, length, outer_diameter, inner_diameter, density,
@@ -116,6 +134,6 @@ def natural_frequencies(sections: Optional[Sequence[SectionLike]] = None, top: s
     core; for one section with a clamped top it solves kL·tan(kL) = ρJL/I_B. Divide by 2π for Hz.
     """
     resolved = sections_of(parameters, sections)
-    geometry = [{k: s[k] for k in SECTION_KEYS if k in s} for s in resolved]
+    geometry = [{k: v for k, v in s.items() if k in SECTION_KEYS} for s in resolved]
     return np.asarray(_core.natural_frequencies(geometry, top=top, top_inertia=float(top_inertia),
                                                 bit_inertia=float(bit_inertia), count=int(count)))

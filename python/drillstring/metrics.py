@@ -19,9 +19,11 @@ stuck fraction
 from __future__ import annotations
 
 import math
-from typing import Optional, Sequence, Tuple
+from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
+
+Samples = Union[Sequence[float], np.ndarray]  # a time series: a list or a numpy array
 
 RPM_PER_RAD_PER_S = 60.0 / (2.0 * math.pi)
 
@@ -55,7 +57,7 @@ def _series(x, name: str) -> np.ndarray:
     return a
 
 
-def stick_slip_severity(bit_speed: Sequence[float]) -> float:
+def stick_slip_severity(bit_speed: Samples) -> float:
     """``(max − min) / (2·mean)`` of the bit speed (any consistent unit; the ratio has none).
 
     Returns NaN when the mean speed is not positive (a string that does not turn forward on average
@@ -68,7 +70,7 @@ def stick_slip_severity(bit_speed: Sequence[float]) -> float:
     return float((np.max(w) - np.min(w)) / (2.0 * mean))
 
 
-def stuck_fraction(bit_speed: Sequence[float], threshold: float = DEFAULT_STUCK_THRESHOLD) -> float:
+def stuck_fraction(bit_speed: Samples, threshold: float = DEFAULT_STUCK_THRESHOLD) -> float:
     """Fraction of samples with ``|bit_speed| <= threshold`` (rad/s)."""
     if not (threshold >= 0.0 and math.isfinite(threshold)):
         raise ValueError(f"threshold: must be finite and >= 0, got {threshold!r}")
@@ -76,7 +78,7 @@ def stuck_fraction(bit_speed: Sequence[float], threshold: float = DEFAULT_STUCK_
     return float(np.mean(np.abs(w) <= threshold))
 
 
-def window_mask(time: Sequence[float], window: Optional[Tuple[float, float]]) -> np.ndarray:
+def window_mask(time: Samples, window: Optional[Tuple[float, float]]) -> np.ndarray:
     """Boolean mask of the samples with ``start <= t <= end``; ``None`` selects everything.
 
     An empty selection is an error rather than a silent NaN, since it always means a wrong window.

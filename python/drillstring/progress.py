@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import IO, Optional
+from typing import IO, Callable, Optional, Tuple, Union
+
+Progress = Union[bool, None, Callable[[float], Optional[bool]]]
 
 
 class ProgressBar:
@@ -68,3 +70,20 @@ class ProgressBar:
         if self.enabled and self.tty and self._drawn:
             self.stream.write("\n")
             self.stream.flush()
+
+
+def progress_callback(progress: Progress, t_end: float) -> Tuple[Callable[[float], bool], Optional[ProgressBar]]:
+    """``False``/``None``: silent; ``True``: a bar on stderr; a callable gets the completed fraction
+    (returning ``False`` from it stops the run early).
+
+    A callback is passed to the core even when silent: the interpreter only handles Ctrl-C while it runs
+    Python code, so these ~100 calls per run are what keeps a long run interruptible.
+    """
+    if progress is None or progress is False:
+        return (lambda f: True), None
+    if progress is True:
+        bar = ProgressBar(t_end, force=True)
+        return bar, bar
+    if callable(progress):
+        return (lambda f: progress(f) is not False), None
+    raise ValueError(f"progress: must be True, False or a callable, got {progress!r}")

@@ -23,7 +23,7 @@ low-pass and delay of the torque measurement.
 from __future__ import annotations
 
 import math
-from typing import Dict, Mapping, Optional, Sequence
+from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -139,7 +139,8 @@ def measure_reflectivity(controller, frequency: float, *, topdrive_inertia: Opti
     b = _fit_amplitude(t[mask], beta[mask], omega)
     r = abs(a) / abs(b)
     if return_details:
-        return r, {"time": t, "alpha": alpha, "beta": beta, "reflection": a / b, "incident": b, "reflected": a, "pipe_impedance": zeta, "dt": dt}
+        return r, {"time": t, "alpha": alpha, "beta": beta, "reflection": a / b, "incident": b, "reflected": a,
+                   "pipe_impedance": zeta, "dt": dt}
     return r
 
 

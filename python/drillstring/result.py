@@ -1,10 +1,10 @@
 """``Result``: the sampled time series of a run, addressed by the names of the variable table.
 
-CSV convention (``Result.to_csv`` / ``Result.from_csv``): one header line ``time,<name>,<name>,...``
-with the exact public variable names and no units; every value is in the SI unit the variable table
-gives (``drillstring variables`` prints them, ``Result.units`` holds them), ``time`` in seconds. Plain
-names keep the columns addressable by the same names in every tool (pandas, fmpy, spreadsheets), and
-one fixed unit system makes a unit row unnecessary.
+CSV convention (``Result.to_csv`` / ``Result.from_csv``, see :mod:`drillstring.timeseries`): one header
+line ``time,<name>,<name>,...`` with the exact public variable names and no units; every value is in the
+SI unit the variable table gives (``drillstring variables`` prints them, ``Result.units`` holds them),
+``time`` in seconds. Plain names keep the columns addressable by the same names in every tool (pandas,
+fmpy, spreadsheets), and one fixed unit system makes a unit row unnecessary.
 """
 
 from __future__ import annotations
@@ -13,14 +13,18 @@ import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Iterator, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
 from . import metrics
-from .table import UnknownNameError, units as table_units, variable
+from .core_types import GridDict
+from .metrics import Samples
+from .table import UnknownNameError, variable
+from .table import units as table_units
+from .timeseries import CSV_FORMAT, TimeSeries
 
-CSV_FORMAT = "%.12g"  # 12 significant digits: far below any physical resolution, half the file size of 17
+__all__ = ["CSV_FORMAT", "Profiles", "Result"]
 
 
 @dataclass(frozen=True)
@@ -38,7 +42,7 @@ class Profiles:
     torque: np.ndarray
 
 
-class Result:
+class Result(TimeSeries):
     """Time series of one run: ``res["bit.speed"]``, ``res.time``, ``res.names``, ``res.units`` ...
 
     Attributes: ``time`` [s]; ``names`` (the recorded variables: every input, then every output, in
@@ -49,21 +53,15 @@ class Result:
     A result read back from CSV has only the time series (``dt`` etc. None).
     """
 
-    def __init__(self, time: Sequence[float], data: Dict[str, Sequence[float]], *, dt: Optional[float] = None,
-                 parameters: Optional[dict] = None, grid: Optional[dict] = None,
+    def __init__(self, time: Samples, data: Mapping[str, Samples], *, dt: Optional[float] = None,
+                 parameters: Optional[Dict[str, float]] = None, grid: Optional[GridDict] = None,
                  profiles: Optional[Profiles] = None, wall_time: Optional[float] = None,
-                 sections: Optional[List[dict]] = None, side_friction_profile: Optional[dict] = None):
-        self.time = np.asarray(time, dtype=float)
-        self._data = {}
-        for name, values in data.items():
+                 sections: Optional[List[Dict[str, Any]]] = None,
+                 side_friction_profile: Optional[Dict[str, List[float]]] = None):
+        for name in data:
             variable(name)  # a column that is not in the table is a bug upstream; fail loudly
-            arr = np.asarray(values, dtype=float)
-            if arr.shape != self.time.shape:
-                raise ValueError(f"{name}: has {arr.shape[0] if arr.ndim else 0} samples, time has {self.time.size}")
-            self._data[name] = arr
-        self.names: List[str] = list(self._data)
         all_units = table_units()
-        self.units: Dict[str, str] = {"time": "s", **{n: all_units[n] for n in self.names}}
+        super().__init__(time, data, units={n: all_units[n] for n in data})
         self.dt = dt
         self.parameters = dict(parameters) if parameters is not None else {}
         self.grid = grid
@@ -72,28 +70,12 @@ class Result:
         self.sections = sections
         self.side_friction_profile = side_friction_profile
 
-    # --- mapping-like access -------------------------------------------------------------------
-    def __getitem__(self, name: str) -> np.ndarray:
-        if name == "time":
-            return self.time
+    def _missing(self, name: object) -> Exception:
         try:
-            return self._data[name]
-        except KeyError:
-            variable(name)  # raises with suggestions if the name is not in the table at all
-            raise UnknownNameError(f"{name!r} was not recorded in this result") from None
-
-    def __contains__(self, name: object) -> bool:
-        return name == "time" or name in self._data
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self.names)
-
-    def keys(self) -> List[str]:
-        return list(self.names)
-
-    @property
-    def samples(self) -> int:
-        return int(self.time.size)
+            variable(name)  # type: ignore[arg-type]  # a name not in the table at all: suggestions
+        except UnknownNameError as e:
+            return e
+        return UnknownNameError(f"{name!r} was not recorded in this result")
 
     @property
     def cells(self) -> Optional[int]:
@@ -105,18 +87,9 @@ class Result:
         dt = f", dt={self.dt:.4g} s" if self.dt else ""
         return f"<Result {self.samples} samples, {span}, {len(self.names)} variables{dt}>"
 
-    # --- export ---------------------------------------------------------------------------------
-    def to_csv(self, path: Union[str, Path]) -> Path:
-        """Write ``time`` and every recorded variable (see the module docstring for the convention)."""
-        path = Path(path)
-        table = np.column_stack([self.time] + [self._data[n] for n in self.names]) if self.samples else (
-            np.empty((0, 1 + len(self.names))))
-        np.savetxt(path, table, fmt=CSV_FORMAT, delimiter=",", header=",".join(["time"] + self.names),
-                   comments="")
-        return path
-
+    # --- import ---------------------------------------------------------------------------------
     @classmethod
-    def from_csv(cls, path: Union[str, Path]) -> "Result":
+    def from_csv(cls, path: Union[str, Path]) -> Result:
         """Read a CSV written by :meth:`to_csv` (columns other than table names are an error)."""
         path = Path(path)
         with path.open(newline="") as f:
@@ -129,19 +102,8 @@ class Result:
         columns = data.T if data.shape[0] else np.empty((len(header), 0))
         return cls(columns[0], {name: columns[i] for i, name in enumerate(header) if i > 0})
 
-    def to_dataframe(self):
-        """The time series as a ``pandas.DataFrame`` indexed by time (pandas is optional)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise ImportError("to_dataframe needs pandas, which drillstring does not depend on: "
-                              "pip install pandas (or use to_csv / the numpy arrays)") from None
-        df = pd.DataFrame({n: self._data[n] for n in self.names}, index=pd.Index(self.time, name="time"))
-        df.attrs["units"] = dict(self.units)
-        return df
-
     # --- metrics --------------------------------------------------------------------------------
-    def summary(self, window: Optional[Tuple[float, float]] = None) -> Dict[str, object]:
+    def summary(self, window: Optional[Tuple[float, float]] = None) -> Dict[str, Any]:
         """Stick-slip metrics over ``window = (start, end)`` [s] (``None``: the whole record).
 
         Keys: ``window``, ``samples``, ``stick_slip_severity`` ((max − min)/(2·mean) of bit speed),
@@ -155,7 +117,7 @@ class Result:
             raise ValueError("summary: the result has no samples")
         mask = metrics.window_mask(self.time, window)
         t = self.time[mask]
-        out: Dict[str, object] = {"window": [float(t[0]), float(t[-1])], "samples": int(mask.sum())}
+        out: Dict[str, Any] = {"window": [float(t[0]), float(t[-1])], "samples": int(mask.sum())}
         if "bit.speed" in self._data:
             w = self._data["bit.speed"][mask]
             out["stick_slip_severity"] = metrics.stick_slip_severity(w)

@@ -13,8 +13,8 @@ from typing import Dict, Mapping, Optional, Sequence
 import numpy as np
 
 from . import _core
-from .geometry import SectionLike, section_dicts
-from .simulation import side_friction_dict
+from .core_types import GridDict
+from .geometry import SectionLike, section_dicts, side_friction_dict
 from .table import INPUT, check_name, check_number, check_parameters, input_names, variable
 
 
@@ -113,16 +113,16 @@ class Simulator:
         return {k: np.asarray(v) for k, v in self._core.profile().items()}
 
     @property
-    def grid(self) -> dict:
+    def grid(self) -> GridDict:
         """The grid: ``dt``, ``segments``, node ``depth``, per-section cells and impedances."""
         return self._core.grid()
 
     # --- state -------------------------------------------------------------------------------------
-    def get_state(self) -> "_core.State":
+    def get_state(self) -> _core.State:
         """A full copy of the state (restorable into this simulator or any with the same grid)."""
         return self._core.get_state()
 
-    def set_state(self, state: "_core.State") -> None:
+    def set_state(self, state: _core.State) -> None:
         if not isinstance(state, _core.State):
             raise ValueError(f"state: must come from Simulator.get_state(), got {type(state).__name__}")
         self._core.set_state(state)
@@ -136,7 +136,7 @@ class Simulator:
             raise ValueError(f"data: must be bytes from serialize_state(), got {type(data).__name__}")
         self._core.deserialize_state(bytes(data))
 
-    def copy(self) -> "Simulator":
+    def copy(self) -> Simulator:
         """An independent simulator in the same state (same parameters, grid, inputs and time)."""
         twin = Simulator(self._parameters_in, sections=self._sections, side_friction_profile=self._friction,
                          start_time=self._start_time)
@@ -145,7 +145,7 @@ class Simulator:
 
     __copy__ = copy
 
-    def __deepcopy__(self, memo) -> "Simulator":
+    def __deepcopy__(self, memo) -> Simulator:
         return self.copy()
 
     def reset(self, start_time: Optional[float] = None) -> None:

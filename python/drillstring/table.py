@@ -175,7 +175,7 @@ def check_parameters(parameters: Optional[dict]) -> Dict[str, float]:
         return {}
     if not isinstance(parameters, dict):
         raise ValueError(f"parameters: must be a dict of parameter names, got {type(parameters).__name__}")
-    out = {}
+    out: Dict[str, float] = {}
     for name, value in parameters.items():
         v = check_name(name, PARAMETER, "parameter")
         x = check_number(name, value)

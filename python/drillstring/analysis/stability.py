@@ -27,7 +27,7 @@ from typing import Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .roots import count_zeros, find_roots
+from .roots import find_roots
 from .transfer import StringModel
 
 
@@ -42,8 +42,8 @@ def _params(parameters):
 
 def bit_torque(p: dict, w: float, weight: float) -> float:
     """Steady bit torque T_b(ω) of bit.model 1 for ω > 0 [N·m]."""
-    mu = p["bit.coulomb_friction_coefficient"] + (p["bit.static_friction_coefficient"]
-                                                 - p["bit.coulomb_friction_coefficient"]) * math.exp(-p["bit.friction_decay"] * w)
+    mu_c, mu_s = p["bit.coulomb_friction_coefficient"], p["bit.static_friction_coefficient"]
+    mu = mu_c + (mu_s - mu_c) * math.exp(-p["bit.friction_decay"] * w)
     return p["bit.viscous_damping"] * w + weight * p["bit.radius"] * mu
 
 
@@ -76,7 +76,8 @@ def operating_point(parameters: Optional[dict], speed_command: float, weight_on_
     omega = float(speed_command)
     weight = float(weight_on_bit)
     if not (math.isfinite(omega) and omega > 0.0):
-        raise ValueError(f"topdrive.speed_command: the linear analysis needs a forward speed > 0, got {speed_command!r}")
+        raise ValueError("topdrive.speed_command: the linear analysis needs a forward speed > 0, "
+                         f"got {speed_command!r}")
     if not (math.isfinite(weight) and weight >= 0.0):
         raise ValueError(f"bit.weight_on_bit: must be finite and >= 0, got {weight_on_bit!r}")
     model = int(p["bit.model"])
@@ -181,7 +182,7 @@ class BitRock:
 
     @classmethod
     def from_bit(cls, a: float, zeta: float, epsilon: float, blades: int, rop: float, omega0: float,
-                 zeta_a: float, zeta_t: float) -> "BitRock":
+                 zeta_a: float, zeta_t: float) -> BitRock:
         """From the bit radius ``a`` [m], the bit constant ζ, the intrinsic specific energy ε [Pa],
         ``blades`` N, the operating point (ROP v0 [m/s], ω0 [rad/s]) and the bottom impedances ζ_a, ζ_t."""
         for name, v in (("a", a), ("epsilon", epsilon), ("omega0", omega0), ("zeta_a", zeta_a), ("zeta_t", zeta_t)):

@@ -24,7 +24,7 @@ impedance of the bottom section; g = 1 for a string without reflections.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Callable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -105,7 +105,8 @@ class StringModel:
     rational impedance ``(numerator, denominator)`` (coefficients in s, highest power first, e.g.
     :func:`pi_top` for a PI speed controller); ``top_inertia`` adds I_TD·s. A callable with poles (a PI's
     k_i/s) is fine for frequency responses, but its poles count against the zeros in the argument
-    principle: give such impedances in the rational form for stability and root finding. ``bit_inertia`` I_B and ``bit_damping`` c_B give Z_B = I_B·s + c_B.
+    principle: give such impedances in the rational form for stability and root finding. ``bit_inertia`` I_B
+    and ``bit_damping`` c_B give Z_B = I_B·s + c_B.
     ``damping``: distributed viscous damping k [1/s].
     """
 
@@ -154,7 +155,7 @@ class StringModel:
     # --- construction from the simulator's parameters -----------------------------------------------
     @classmethod
     def from_parameters(cls, parameters: Optional[dict] = None, sections=None, *, bit_damping: float = 0.0,
-                        top: Optional[TopSpec] = None) -> "StringModel":
+                        top: Optional[TopSpec] = None) -> StringModel:
         """The torsional model of a simulator parameter set: ``topdrive.mode`` 0 → inertia I_TD (input:
         motor torque), 1 → clamped (input: speed command), 2 → viscous c_a (input: c_a·Ω_cmd);
         ``bit.inertia`` → I_B, ``damping.viscous`` → k. ``top`` overrides the top impedance."""
@@ -174,7 +175,7 @@ class StringModel:
         return cls(torsional_lines(parameters, sections), top=top, top_inertia=top_inertia,
                    bit_inertia=p["bit.inertia"], bit_damping=bit_damping, damping=p["damping.viscous"])
 
-    def with_(self, **changes) -> "StringModel":
+    def with_(self, **changes) -> StringModel:
         return replace(self, **changes)
 
     # --- pieces ----------------------------------------------------------------------------------------
@@ -275,7 +276,8 @@ class StringModel:
 
         if im_max is None:
             im_max = (count + 1.5) * math.pi / self.travel_time
-        return find_roots(self.determinant, (re_range[0], re_range[1], -0.02 * im_max, im_max), conjugate_symmetric=True)
+        return find_roots(self.determinant, (re_range[0], re_range[1], -0.02 * im_max, im_max),
+                          conjugate_symmetric=True)
 
     def natural_frequencies(self, count: int = 5) -> np.ndarray:
         """Lowest ``count`` undamped natural frequencies [rad/s] (k = 0, Z_B = I_B·s; top as given, which
@@ -317,13 +319,13 @@ class StringModel:
             a, b, c, d = section_matrix(ln, s, self.damping)
             state = np.array([a * state[0] + b * state[1], c * state[0] + d * state[1]]).ravel()
             x0 += ln.length
-        om, tau = np.array(om), np.array(tau)
-        k = int(np.argmax(np.abs(om)))
-        phase = om[k] / abs(om[k])
-        return np.array(depth), (om / phase).real / abs(om[k]), (tau / phase) / abs(om[k])
+        speed, torque = np.array(om), np.array(tau)
+        k = int(np.argmax(np.abs(speed)))
+        phase = speed[k] / abs(speed[k])
+        return np.array(depth), (speed / phase).real / abs(speed[k]), (torque / phase) / abs(speed[k])
 
     # --- the lumped comparison ---------------------------------------------------------------------------
-    def lumped(self) -> "LumpedModel":
+    def lumped(self) -> LumpedModel:
         """The one-degree-of-freedom model of the same string: a torsional spring K = 1/Σ(T_i/ζ_i) with a
         third of the string inertia Σζ_i·T_i added to the bit inertia, between the same ends."""
         K = 1.0 / sum(ln.travel_time / ln.zeta for ln in self.lines)

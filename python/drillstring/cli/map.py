@@ -1,7 +1,4 @@
-"""``drillstring map SWEEP.toml --out DIR``: a stability map from many simulations, on Dask.
-
-Plugged into ``drillstring.cli`` via ``add_subparser``. See docs/analysis.md.
-"""
+"""``drillstring map SWEEP.toml --out DIR``: a stability map from many simulations, on Dask (docs/analysis.md)."""
 
 from __future__ import annotations
 
@@ -22,7 +19,7 @@ resumes where it stopped. By default the points run on a local Dask cluster of -
 """
 
 
-def add_subparser(subparsers) -> None:
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("map", help="stability map from a sweep of simulations (Dask), with the linear boundary",
                               description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("sweep", type=Path, help="sweep file (TOML with a [sweep] table)")
@@ -42,8 +39,8 @@ def add_subparser(subparsers) -> None:
     p.set_defaults(func=run_map)
 
 
-def run_map(args) -> int:
-    from .sweep import load_sweep, run_sweep
+def run_map(args: argparse.Namespace) -> int:
+    from ..sweep import load_sweep, run_sweep
 
     if args.workers < 1:
         raise ValueError(f"--workers: must be >= 1, got {args.workers}")

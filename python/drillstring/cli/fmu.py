@@ -1,4 +1,4 @@
-"""``drillstring fmu ...``: the FMU subcommands, plugged into ``drillstring.cli`` via ``add_subparser``.
+"""``drillstring fmu ...``: the FMU commands.
 
     drillstring fmu export --fmi-version {2,3} --output PATH [--model DrillString|TopDriveController|WobController]
 """
@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from . import fmu
+from .. import fmu
 
 EXPORT_DESCRIPTION = """\
 Write the DrillString FMU (FMI Co-Simulation, self-contained Linux x86-64 binary) to PATH, for use in
@@ -25,7 +25,7 @@ DrillString bit.speed -> measured.bit_speed and bit.weight_on_bit -> bit.weight_
 """
 
 
-def add_subparser(subparsers) -> None:
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """Registers ``fmu`` (with its ``export`` action) on the ``drillstring`` command's subparsers."""
     p = subparsers.add_parser(
         "fmu", help="export the DrillString, TopDriveController or WobController FMU (FMI 2.0 / 3.0 Co-Simulation)",
@@ -41,14 +41,14 @@ def add_subparser(subparsers) -> None:
     e.add_argument("--model", choices=fmu.MODELS, default="DrillString", help="model to export (default: DrillString)")
     e.set_defaults(func=run_export)
 
-    def _help(args, parser=p) -> int:
+    def _help(args: argparse.Namespace, parser: argparse.ArgumentParser = p) -> int:
         parser.print_help()
         return 2
 
     p.set_defaults(func=_help)
 
 
-def run_export(args) -> int:
+def run_export(args: argparse.Namespace) -> int:
     path = fmu.export(args.output, fmi_version=args.fmi_version, model=args.model)
     size = path.stat().st_size
     print(f"wrote {path} ({args.model}, FMI {args.fmi_version}.0 Co-Simulation, {size / 1e6:.1f} MB)")

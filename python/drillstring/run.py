@@ -1,21 +1,26 @@
-"""``simulate``: one whole run in one call, with the time loop inside the C++ core."""
+"""``simulate``: one whole run in one call, with the time loop inside the C++ core (``run.hpp``).
+
+The step-wise interface, for loops closed in Python, is :class:`drillstring.Simulator` (``simulator.py``).
+"""
 
 from __future__ import annotations
 
 import math
 import time as _time
-from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple, Union
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _core
-from .geometry import SectionLike, section_dicts
-from .progress import ProgressBar
+from .core_types import RunDict
+from .geometry import SectionLike, section_dicts, side_friction_dict
+from .progress import Progress, progress_callback
 from .result import Profiles, Result
 from .table import INPUT, check_name, check_number, check_parameters
 
+__all__ = ["InputValue", "input_schedules", "result_from_run", "simulate"]
+
 InputValue = Union[float, Tuple[Sequence[float], Sequence[float]], Mapping[str, Sequence[float]]]
-Progress = Union[bool, None, Callable[[float], Optional[bool]]]
 
 
 def input_schedules(inputs: Optional[Mapping[str, InputValue]]) -> Dict[str, object]:
@@ -49,39 +54,6 @@ def input_schedules(inputs: Optional[Mapping[str, InputValue]]) -> Dict[str, obj
         else:
             out[name] = check_number(name, value)
     return out
-
-
-def side_friction_dict(profile: Optional[Mapping[str, Sequence[float]]]) -> Optional[dict]:
-    """A side-friction profile ``{depth, static, dynamic}`` [m, N·m/m, N·m/m] as float lists."""
-    if profile is None:
-        return None
-    if not isinstance(profile, Mapping):
-        raise ValueError("side_friction_profile: must be a dict with 'depth', 'static' and 'dynamic'")
-    # The core checks the keys, lengths and monotonicity and names what is wrong.
-    out = {}
-    for key, values in profile.items():
-        try:
-            out[key] = [float(x) for x in np.atleast_1d(np.asarray(values, dtype=float))]
-        except (TypeError, ValueError):
-            raise ValueError(f"side_friction_profile.{key}: must be a sequence of numbers") from None
-    return out
-
-
-def progress_callback(progress: Progress, t_end: float) -> Tuple[Callable[[float], bool], Optional[ProgressBar]]:
-    """``False``/``None``: silent; ``True``: a bar on stderr; a callable gets the completed fraction
-    (returning ``False`` from it stops the run early).
-
-    A callback is passed to the core even when silent: the interpreter only handles Ctrl-C while it runs
-    Python code, so these ~100 calls per run are what keeps a long run interruptible.
-    """
-    if progress is None or progress is False:
-        return (lambda f: True), None
-    if progress is True:
-        bar = ProgressBar(t_end, force=True)
-        return bar, bar
-    if callable(progress):
-        return (lambda f: progress(f) is not False), None
-    raise ValueError(f"progress: must be True, False or a callable, got {progress!r}")
 
 
 def simulate(parameters: Optional[dict] = None, t_end: float = 10.0, output_interval: float = 0.01,
@@ -139,8 +111,8 @@ def simulate(parameters: Optional[dict] = None, t_end: float = 10.0, output_inte
     return result_from_run(raw, core, wall, secs, friction, profiles_requested=times is not None)
 
 
-def result_from_run(raw: dict, core: "_core.Core", wall_time: float, sections, friction,
-                    profiles_requested: bool) -> Result:
+def result_from_run(raw: RunDict, core: _core.Core, wall_time: float, sections: Optional[List[dict]],
+                    friction: Optional[Dict[str, List[float]]], profiles_requested: bool) -> Result:
     """Wrap the core's run dict into a :class:`Result`."""
     skip = {"time", "profile_times", "profile_speed", "profile_torque", "profile_depth"}
     data = {k: v for k, v in raw.items() if k not in skip}

@@ -1,5 +1,4 @@
-"""``drillstring cosim SYSTEM.toml``: runs a co-simulation system file (``drillstring.cosim.load_system``),
-plugged into ``drillstring.cli`` via ``add_subparser``."""
+"""``drillstring cosim SYSTEM.toml``: runs a co-simulation system file (``drillstring.cosim.load_system``)."""
 
 from __future__ import annotations
 
@@ -16,7 +15,7 @@ master (Gauss-Seidel or Jacobi), connected by variable name, as described by a T
 """
 
 
-def add_subparser(subparsers) -> None:
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("cosim", help="co-simulate FMUs and controllers from a system file",
                               description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("system", type=Path, help="system file (TOML)")
@@ -28,8 +27,8 @@ def add_subparser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def run(args) -> int:
-    from .cosim import CosimError, load_system
+def run(args: argparse.Namespace) -> int:
+    from ..cosim import CosimError, load_system
 
     system, sim = load_system(args.system)
     output = args.output if args.output is not None else sim.pop("output", None)

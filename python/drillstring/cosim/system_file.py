@@ -1,0 +1,122 @@
+"""Co-simulation system files: a :class:`drillstring.cosim.System` described in TOML (``drillstring cosim``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Dict, Mapping, Tuple, Type, Union
+
+from ..tomlfile import check_keys, read_toml
+from .master import CosimResult, System
+
+__all__ = ["load_system", "run_system"]
+
+TABLES = ("simulation", "fmu", "controller", "connection", "inputs", "topdrive_loop")
+SIMULATION_KEYS = ("stop_time", "step", "start_time", "algorithm", "order", "record", "output")
+FMU_KEYS = ("name", "path", "model", "fmi_version", "start_values", "logging")
+CONTROLLER_KEYS = ("name", "type", "for_string", "parameters")
+
+
+def load_system(path: Union[str, Path]) -> Tuple[System, Dict[str, Any]]:
+    """Reads a system TOML file; returns the system and the ``[simulation]`` settings.
+
+    ::
+
+        [simulation]
+        stop_time = 30.0
+        step = 0.01
+        algorithm = "gauss-seidel"        # or "jacobi"
+        order = ["ctrl", "string"]
+        record = ["string.bit.speed", "string.topdrive.torque", "ctrl.motor_torque"]
+        output = "cosim.csv"              # optional, relative to the file
+
+        [[fmu]]
+        name = "string"
+        path = "DrillString.fmu"          # or model = "DrillString" (the packaged FMU), fmi_version = 2
+        start_values = { "topdrive.mode" = 0, "well.inclination" = 0.5 }
+
+        [[controller]]                    # a drillstring controller run in Python
+        name = "ctrl"
+        type = "ZTorque"                  # StiffPI, SoftTorque, ZTorque
+        for_string = "string"             # tune from that FMU's start values (impedance, inertia, f_c)
+        parameters = { highpass_frequency = 0.05 }
+
+        [[connection]]
+        from = "string.topdrive.speed"
+        to = "ctrl.measured.speed"
+
+        [inputs]
+        "ctrl.setpoint.speed" = { times = [0, 5], values = [0, 10] }
+    """
+    path = Path(path)
+    doc = read_toml(path, "system file")
+    try:
+        return _system_from_dict(doc, path)
+    except ValueError as e:
+        msg = str(e)
+        raise ValueError(msg if msg.startswith(str(path)) else f"{path}: {msg}") from None
+
+
+def _system_from_dict(doc: Mapping[str, Any], path: Path) -> Tuple[System, Dict[str, Any]]:
+    """The system and ``[simulation]`` settings of a parsed system file (``path``: where it was read,
+    for relative FMU and output paths)."""
+    from .. import controllers as C
+    from .. import fmu as dfmu
+
+    check_keys(doc, TABLES, "", "table")
+    system = System()
+    starts: Dict[str, dict] = {}
+    for i, f in enumerate(doc.get("fmu", [])):
+        where = f"fmu[{i}]"
+        check_keys(f, FMU_KEYS, f"{where}.")
+        if "name" not in f:
+            raise ValueError(f"{where}: needs a name")
+        if ("path" in f) == ("model" in f):
+            raise ValueError(f"{where}: give either path or model")
+        p = path.parent / f["path"] if "path" in f else dfmu.packaged_fmu(f.get("fmi_version", 2), f["model"])
+        system.add_fmu(f["name"], p, f.get("start_values", {}), logging_on=bool(f.get("logging", False)))
+        starts[f["name"]] = dict(f.get("start_values", {}))
+    classes: Dict[str, Type[C.Controller]] = {"StiffPI": C.StiffPI, "SoftTorque": C.SoftTorque, "ZTorque": C.ZTorque}
+    for i, c in enumerate(doc.get("controller", [])):
+        where = f"controller[{i}]"
+        check_keys(c, CONTROLLER_KEYS, f"{where}.")
+        if c.get("type") not in classes:
+            raise ValueError(f"{where}: type must be one of {', '.join(classes)}, got {c.get('type')!r}")
+        cls = classes[c["type"]]
+        kw = dict(c.get("parameters", {}))
+        if "for_string" in c:
+            string = c["for_string"]
+            if string not in starts:
+                raise ValueError(f"{where}: for_string = {string!r} is not an [[fmu]]")
+            params = {k: v for k, v in starts[string].items() if k != "case.file"}
+            ctrl = cls.for_string(params, **kw)
+        else:
+            ctrl = cls(**kw)
+        system.add_controller(c["name"], ctrl)
+    for loop in doc.get("topdrive_loop", []):
+        system.connect_topdrive(loop["string"], loop["controller"])
+    for i, conn in enumerate(doc.get("connection", [])):
+        check_keys(conn, ("from", "to"), f"connection[{i}].")
+        if set(conn) != {"from", "to"}:
+            raise ValueError(f"connection[{i}]: needs exactly 'from' and 'to'")
+        system.connect(conn["from"], conn["to"])
+    for name, value in doc.get("inputs", {}).items():
+        if isinstance(value, dict):
+            value = (value.get("times"), value.get("values"))
+        system.set_input(name, value)
+    sim = dict(check_keys(doc.get("simulation", {}), SIMULATION_KEYS, "simulation."))
+    for key in ("stop_time", "step"):
+        if key not in sim:
+            raise ValueError(f"[simulation] needs {key}")
+    if "output" in sim:
+        sim["output"] = str(path.parent / sim["output"])
+    return system, sim
+
+
+def run_system(path: Union[str, Path], progress: Any = False) -> CosimResult:
+    """Runs a system file (:func:`load_system`) and writes its ``[simulation] output`` CSV if it names one."""
+    system, sim = load_system(path)
+    output = sim.pop("output", None)
+    res = system.simulate(progress=progress, **sim)
+    if output:
+        res.to_csv(output)
+    return res

@@ -1,0 +1,145 @@
+"""Running a sweep: the missing points, serially or on Dask, then the dataset, its files and the map."""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Dict, Optional, Union
+
+import numpy as np
+
+from .dataset import assemble, save_dataset
+from .plot import plot_map
+from .point import evaluate_point
+from .spec import Sweep
+from .store import point_path, prepare_out, read_points, write_json
+
+__all__ = ["SweepOutcome", "require_sweep_dependencies", "run_sweep"]
+
+
+@dataclass
+class SweepOutcome:
+    """What :func:`run_sweep` did: the dataset, how many points it computed, found on disk and saw fail."""
+
+    dataset: Any  # xarray.Dataset
+    computed: int
+    reused: int
+    failed: int
+    wall_time: float
+    files: Dict[str, str]
+
+
+def require_sweep_dependencies() -> None:
+    """Sweeps need the optional ``dask[distributed]`` and ``xarray`` (``pip install 'drillstring[sweep]'``)."""
+    missing = []
+    for mod in ("xarray", "dask.distributed"):
+        try:
+            __import__(mod)
+        except ImportError:
+            missing.append(mod)
+    if missing:
+        raise ValueError(f"sweeps need {' and '.join(missing)}: install them with pip install 'drillstring[sweep]' "
+                         "(or pip install 'dask[distributed]' xarray)")
+
+
+def _make_client(scheduler: Optional[str], workers: int):
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler), None
+    cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, dashboard_address=":0")
+    return Client(cluster), cluster
+
+
+def run_sweep(sweep: Sweep, out: Union[str, Path], *, scheduler: Optional[str] = None, workers: int = 2,
+              serial: bool = False, client=None, progress: Union[bool, Callable[[int, int], None]] = False,
+              retry_failed: bool = False, plot: bool = True, linear_resolution: int = 24) -> SweepOutcome:
+    """Run the missing points of ``sweep`` into ``out`` and assemble the dataset.
+
+    ``serial=True`` runs in this process; otherwise on Dask: ``client`` (an existing
+    ``dask.distributed.Client``), else ``scheduler`` (an address such as ``tcp://host:8786``), else a
+    ``LocalCluster`` of ``workers`` single-threaded processes. Points already in ``out/points`` are not
+    recomputed (failed ones only with ``retry_failed``). ``progress``: True for a bar on stderr, or a
+    callable ``(done, total)``.
+    """
+    t0 = time.perf_counter()
+    require_sweep_dependencies()
+    out = Path(out)
+    if not serial and client is None and scheduler is None and not (isinstance(workers, int) and workers >= 1):
+        raise ValueError(f"workers: must be an integer >= 1, got {workers!r}")
+    prepare_out(sweep, out)
+    done = read_points(sweep, out)
+    todo = [i for i in sweep.points() if i not in done or (retry_failed and done[i].get("status") != "ok")]
+    reused = len(sweep.points()) - len(todo)
+    total = len(todo)
+    report = _progress(progress, total)
+    finished = 0
+
+    def store(idx, result):
+        nonlocal finished
+        doc = {"index": list(idx), "overrides": sweep.overrides(idx), **result}
+        write_json(point_path(out, idx), doc)
+        finished += 1
+        report(finished, total)
+
+    if todo:
+        if serial:
+            for idx in todo:
+                store(idx, evaluate_point(sweep.base, sweep.overrides(idx), sweep.metrics, sweep.start,
+                                          sweep.perturbation))
+        else:
+            own = None
+            if client is None:
+                client, own = _make_client(scheduler, workers)
+                owned_client = True
+            else:
+                owned_client = False
+            try:
+                from dask.distributed import as_completed
+
+                base = client.scatter(sweep.base, broadcast=True) if len(todo) > 1 else sweep.base
+                futures = {}
+                for idx in todo:
+                    fut = client.submit(evaluate_point, base, sweep.overrides(idx), list(sweep.metrics), sweep.start,
+                                        sweep.perturbation, key=f"drillstring-point-{sweep.fingerprint()}-"
+                                        + "_".join(map(str, idx)), pure=False)
+                    futures[fut] = idx
+                for fut in as_completed(list(futures)):
+                    idx = futures[fut]
+                    try:
+                        result = fut.result()
+                    except Exception as e:  # a worker died or the task could not run
+                        result = {"status": "failed", "error": f"{type(e).__name__}: {e}"}
+                    store(idx, result)
+            finally:
+                if owned_client:
+                    client.close()
+                    if own is not None:
+                        own.close()
+    closer = getattr(report, "close", None)
+    if closer:
+        closer()
+    ds = assemble(sweep, out, linear_resolution=linear_resolution if sweep.linear_boundary != "none" else 0)
+    files = save_dataset(ds, out)
+    if plot and len(sweep.axes) == 2:
+        files["map"] = str(plot_map(sweep, ds, out / "map.png", linear_resolution))
+    failed = int(np.sum(ds["status"].values == "failed"))
+    return SweepOutcome(ds, total, reused, failed, time.perf_counter() - t0, files)
+
+
+def _progress(progress, total):
+    if callable(progress):
+        return progress
+    if not progress or total == 0:
+        return lambda done, total: None
+    from ..progress import ProgressBar
+
+    bar = ProgressBar(stream=sys.stderr, force=True, label=f"sweep ({total} points)")
+
+    def report(done, total_, bar=bar):
+        bar(done / total_)
+
+    report.close = bar.close
+    return report
