@@ -1,6 +1,6 @@
 # Type stub of the compiled extension drillstring._core (python/bindings/*.cpp), kept by hand beside the
-# bindings; tests/test_core_stub.py checks it against the built module (names, classes, members and
-# parameter names), so a binding added or renamed without this file fails the tests.
+# bindings; the test test_core_stub.py checks it against the built module (functions, classes, members,
+# properties and parameter names), so a binding added or renamed without this file fails the tests.
 # Parameters are passed by the public names of the variable tables; core errors are ValueError.
 
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union

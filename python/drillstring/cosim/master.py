@@ -19,7 +19,7 @@ __all__ = ["ALGORITHMS", "CosimError", "CosimResult", "System"]
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
 
-C = TypeVar("C", bound=Component)
+ComponentT = TypeVar("ComponentT", bound=Component)
 
 
 def _split(qualified: str) -> Tuple[str, str]:
@@ -64,7 +64,7 @@ class System:
         self.connections: List[Tuple[str, str, str, str]] = []  # (src comp, src var, dst comp, dst var)
         self.external: Dict[Tuple[str, str], Callable[[float], float]] = {}
 
-    def _add(self, comp: C) -> C:
+    def _add(self, comp: ComponentT) -> ComponentT:
         if not comp.name or "." in comp.name:
             raise ValueError(f"component name '{comp.name}': must be non-empty and have no '.'")
         if comp.name in self.components:
