@@ -1,4 +1,5 @@
-"""python/drillstring/_core.pyi, the hand-kept type stub of the compiled extension, matches the built module.
+"""python/drillstring/_core.pyi, the hand-kept type stub of the compiled extension, matches the built module,
+and the TypedDicts of drillstring.core_types have exactly the keys of the dicts the core returns.
 
 The extension's functions carry their signatures in the first line of their docstrings (pybind11 writes
 ``name(arg: type, arg: type = default) -> type``); the stub is read with ``ast``. A function, class,
@@ -118,3 +119,26 @@ def test_stub_class_has_the_members_of_the_binding(name):
             assert stub[member] == "property", f"{name}.{member} is a property of the binding"
         elif not (member.startswith("__") and member != "__init__"):  # dunders: pybind11 names their args arg0
             assert stub[member] == runtime_parameters(value), f"{name}.{member}: parameters differ"
+
+
+def keys_of(typed_dict):
+    return set(typed_dict.__required_keys__) | set(typed_dict.__optional_keys__)
+
+
+def test_the_core_dicts_have_the_keys_of_their_typed_dicts():
+    from drillstring import core_types as T
+    from drillstring.controllers import StiffPI
+
+    torsional = _core.Core({}, None, None, 0.0).grid()
+    assert set(torsional) == set(T.GridDict.__required_keys__)  # no "axial" without axial waves
+    grid = _core.Core({"axial.enabled": 1}, None, None, 0.0).grid()
+    assert set(grid) == keys_of(T.GridDict)
+    assert set(grid["sections"][0]) == keys_of(T.GridSectionDict)
+    assert set(grid["axial"]) == keys_of(T.AxialGridDict)
+    assert set(grid["axial"]["sections"][0]) == keys_of(T.AxialSectionSpanDict)
+    assert set(_core.sections_of({})[0]) == keys_of(T.SectionDict)
+    assert set(_core.Core({}, None, None, 0.0).profile()) == keys_of(T.ProfileDict)
+    assert all(set(row) == keys_of(T.VariableRowDict) for row in _core.variable_table())
+    for rows in (_core.controller_variables(), _core.wob_variables()):
+        assert all(set(row) == keys_of(T.TableRowDict) for row in rows)
+    assert set(StiffPI(pipe_impedance=700.0, topdrive_inertia=2900.0).tuning) == keys_of(T.ControllerTuningDict)

@@ -112,5 +112,4 @@ def model_description(fmi_version: int = 2, model: str = "DrillString") -> str:
         return z.read("modelDescription.xml").decode("utf-8")
 
 
-__all__ = ["FMI_VERSIONS", "MODELS", "available", "export", "model_description", "packaged_fmu", "wob_start_values",
-           "write_atomically"]
+__all__ = ["FMI_VERSIONS", "MODELS", "available", "export", "model_description", "packaged_fmu", "wob_start_values"]

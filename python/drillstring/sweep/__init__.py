@@ -15,31 +15,7 @@ one variable per metric, plus ``status``, ``error`` and, when asked, the linear 
 (see :func:`save_dataset` / :func:`load_dataset`). ``OUT/map.png`` is a heat map of one metric with the
 linear stability boundary drawn on it.
 
-Sweep file (TOML)::
-
-    [sweep]
-    name = "saldivar_mondie_wob_speed"
-    base = "saldivar_mondie.toml"        # case file, relative to this file
-    metrics = ["stick_slip_severity", "bit_stuck_fraction"]
-    start = "case"                       # or "perturbed_steady_state" (linearisation point + kick)
-    perturbation = 0.05                  # rad/s, bit-speed kick for start = "perturbed_steady_state"
-    t_end = 60.0                         # optional: overrides the case's run length
-    analysis_window = [30.0, 60.0]       # optional: overrides the case's window
-    linear_boundary = "velocity_weakening"   # or "none"
-    plot_metric = "stick_slip_severity"
-
-    [sweep.set]                          # optional constant overrides of the base case
-    "solver.cell_length" = 10.0
-
-    [[sweep.axes]]
-    name = "bit.weight_on_bit"
-    values = [30000.0, 60000.0, 90000.0] # or: start, stop, num (inclusive linspace)
-
-    [[sweep.axes]]
-    name = "topdrive.speed_command"
-    start = 6.0
-    stop = 20.0
-    num = 8
+The sweep file format is in :mod:`.spec` and docs/analysis.md.
 """
 
 from .dataset import assemble, linear_growth, load_dataset, save_dataset

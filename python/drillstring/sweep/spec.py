@@ -1,14 +1,8 @@
-"""Simulation sweeps (stability maps from many runs), serial or on Dask (``dask.distributed``).
+"""Sweep files: a base case and the axes of the grid over it (:class:`Sweep`, :func:`load_sweep`).
 
 A sweep is a base case (a case file, docs/cases.md) and a grid over any number of axes, each a
-parameter or a constant input of the variable table. Every point is one simulation; its metrics are
-written to ``OUT/points/<i>_<j>....json`` as soon as it finishes, so an interrupted sweep resumes with
-only the missing points, and a point that raises is recorded with its error (``status = "failed"``)
-without affecting the others. The assembled results are an ``xarray.Dataset`` (one dimension per axis,
-one variable per metric, plus ``status``, ``error`` and, when asked, the linear growth rate), written to
-``OUT/sweep.nc`` when xarray has a netCDF backend, else to ``OUT/sweep.npz`` + ``OUT/sweep.json``
-(see :func:`save_dataset` / :func:`load_dataset`). ``OUT/map.png`` is a heat map of one metric with the
-linear stability boundary drawn on it.
+parameter or a constant input of the variable table; every point of the grid is one run of the base case
+with the axes' values. Errors are ``ValueError`` naming the file and the key.
 
 Sweep file (TOML)::
 
@@ -36,7 +30,6 @@ Sweep file (TOML)::
     stop = 20.0
     num = 8
 """
-
 
 from __future__ import annotations
 
