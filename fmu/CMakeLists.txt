@@ -1,14 +1,19 @@
-# The DrillString FMU, FMI 2.0 and FMI 3.0 Co-Simulation, over the same core (see docs/fmu.md).
+# The DrillString FMUs, FMI 2.0 and FMI 3.0 Co-Simulation, over the same core (see docs/fmu.md).
 #
-#   src/instance_base.*   what every model instance shares: modes, logging, identity, state framing
-#   src/instance.*        the version-independent adapter over drillstring::Simulator (no physics)
-#   src/table_instance.hpp  the instance of the small table-driven models (the two below)
-#   src/fmi2_functions.cpp, src/fmi3_functions.cpp   the C APIs
-#   src/case_file.*       the minimal TOML reader for the case.file parameter
-#   src/model_info.*      what the FMU adds to the core's variable table; the instantiation token
-#   src/controller_*      the TopDriveController model (drillstring/controllers.hpp)
-#   src/wob_*             the WobController model (drillstring/wob_law.hpp)
-#   generator/            writes modelDescription.xml from the variable table at build time
+#   src/fmi/              the FMI layer, the same for every model:
+#     api.*                 the FMI API written once for both versions (life cycle, get/set, FMU state, doStep)
+#     call_modes.hpp        the modes each exported function may be called in (data), call_guard.hpp checks them
+#     fmi2.cpp, fmi3.cpp    the exported C functions: each converts its arguments and forwards to api.*
+#     instance_base.*       what every model instance shares: modes, logging, identity, state framing
+#     description.*         what every modelDescription.xml shares: log categories, time, default experiment
+#     importer_strings.*    resource URIs/paths and printf-safe messages
+#     exports.map           only fmi2*/fmi3* leave the binaries
+#   src/models/           one folder per model (selected_model.hpp: which one the FMI layer is compiled for)
+#     drillstring/          Instance over drillstring::Simulator, its case.file reader, token and additions
+#     table_driven/         TableInstance, the instance of the small table-driven models below
+#     topdrive_controller/  the TopDriveController model (drillstring/controllers.hpp)
+#     wob_controller/       the WobController model (drillstring/wob_law.hpp)
+#   generator/            writes modelDescription.xml from the variable tables at build time
 #
 # Outputs: ${CMAKE_CURRENT_BINARY_DIR}/<Model>-fmi2.fmu and <Model>-fmi3.fmu, zipped by CMake and
 # installed into the wheel as drillstring/fmu_data/ (read by drillstring.fmu.export).
@@ -51,40 +56,49 @@ else()
   message(FATAL_ERROR "No FMI platform name for processor ${CMAKE_SYSTEM_PROCESSOR}")
 endif()
 
-# The glue shared by both FMI versions (compiled once, position independent, nothing exported).
-add_library(drillstring_fmu_common STATIC
-  src/instance_base.cpp
-  src/instance.cpp
-  src/case_file.cpp
-  src/model_info.cpp
-  src/glue.cpp
-  src/controller_instance.cpp
-  src/controller_model_info.cpp
-  src/wob_instance.cpp
-  src/wob_model_info.cpp)
-target_include_directories(drillstring_fmu_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(drillstring_fmu_common PUBLIC drillstring_core)
-set_target_properties(drillstring_fmu_common PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(drillstring_fmu_common PRIVATE -Wall -Wextra -Wpedantic)
-endif()
+# Compile options of every FMU part: position independent (CMAKE_POSITION_INDEPENDENT_CODE), nothing
+# exported unless marked, include paths relative to fmu/src ("fmi/...", "models/...").
+function(drillstring_fmu_part TARGET)
+  target_include_directories(${TARGET} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  set_target_properties(${TARGET} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${TARGET} PRIVATE -Wall -Wextra -Wpedantic)
+  endif()
+endfunction()
 
-# modelDescription.xml generator: links the same variable table and FMU additions as the binaries.
-add_executable(drillstring_fmu_generator generator/generate_model_description.cpp src/model_info.cpp
-  src/controller_model_info.cpp src/wob_model_info.cpp)
-target_include_directories(drillstring_fmu_generator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(drillstring_fmu_generator PRIVATE drillstring_core)
+# The FMI layer's model-independent parts, compiled once.
+add_library(drillstring_fmi STATIC
+  src/fmi/instance_base.cpp
+  src/fmi/description.cpp
+  src/fmi/importer_strings.cpp)
+target_link_libraries(drillstring_fmi PUBLIC drillstring_core)
+drillstring_fmu_part(drillstring_fmi)
+
+# The models, compiled once (each FMU binary takes only its own model's objects from the archive).
+add_library(drillstring_fmu_models STATIC
+  src/models/drillstring/instance.cpp
+  src/models/drillstring/case_file.cpp
+  src/models/drillstring/model_info.cpp
+  src/models/topdrive_controller/controller_model.cpp
+  src/models/wob_controller/wob_model.cpp)
+target_link_libraries(drillstring_fmu_models PUBLIC drillstring_fmi)
+drillstring_fmu_part(drillstring_fmu_models)
+
+# modelDescription.xml generator: links the same variable tables and model facts as the binaries.
+add_executable(drillstring_fmu_generator generator/generate_model_description.cpp)
+target_link_libraries(drillstring_fmu_generator PRIVATE drillstring_fmu_models)
 
 set(DRILLSTRING_FMU_FILES "" CACHE INTERNAL "")
 
 # One FMU: <model>-fmi<version>.fmu with modelDescription.xml and binaries/<platform>/<model>.so.
-function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM GLUE_SOURCE)
+function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM)
   set(_stage ${CMAKE_CURRENT_BINARY_DIR}/${MODEL}-fmi${FMI_VERSION})
   set(_target ${MODEL}_fmi${FMI_VERSION})
-  add_library(${_target} MODULE ${GLUE_SOURCE})
+  add_library(${_target} MODULE src/fmi/fmi${FMI_VERSION}.cpp)
   target_include_directories(${_target} PRIVATE ${_fmi_dir})
-  target_link_libraries(${_target} PRIVATE drillstring_fmu_common)
-  # The FMI glue is generic over the model instance (src/model.hpp): DS_FMU_MODEL_<MODEL> picks it.
+  target_link_libraries(${_target} PRIVATE drillstring_fmu_models)
+  # The FMI layer is generic over the model instance (src/models/selected_model.hpp): DS_FMU_MODEL_<MODEL>
+  # picks it.
   string(TOUPPER "${MODEL}" _model_upper)
   target_compile_definitions(${_target} PRIVATE DS_FMU_MODEL_${_model_upper})
   set_target_properties(${_target} PROPERTIES
@@ -100,11 +114,11 @@ function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM GLUE_SOURCE)
     # beyond libc/libm.
     target_link_options(${_target} PRIVATE
       -static-libstdc++ -static-libgcc
-      -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map
+      -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/exports.map
       -Wl,--exclude-libs,ALL
       -Wl,--no-undefined
       $<$<CONFIG:Release,MinSizeRel>:-s>)  # no symbol table: smaller, and nothing to see but fmi*
-    set_property(TARGET ${_target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map)
+    set_property(TARGET ${_target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/exports.map)
   endif()
 
   add_custom_command(
@@ -127,14 +141,12 @@ function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM GLUE_SOURCE)
   set(DRILLSTRING_FMU_FILES ${DRILLSTRING_FMU_FILES} ${_fmu} CACHE INTERNAL "")
 endfunction()
 
-drillstring_add_fmu(DrillString 2 ${_fmi2_platform} src/fmi2_functions.cpp)
-drillstring_add_fmu(DrillString 3 ${_fmi3_platform} src/fmi3_functions.cpp)
-# The top-drive controllers (drillstring/controllers.hpp) over the same glue (src/controller_instance.*).
-drillstring_add_fmu(TopDriveController 2 ${_fmi2_platform} src/fmi2_functions.cpp)
-drillstring_add_fmu(TopDriveController 3 ${_fmi3_platform} src/fmi3_functions.cpp)
-# The WOB law of seed 002 (drillstring/wob_law.hpp) over the same glue (src/wob_instance.*).
-drillstring_add_fmu(WobController 2 ${_fmi2_platform} src/fmi2_functions.cpp)
-drillstring_add_fmu(WobController 3 ${_fmi3_platform} src/fmi3_functions.cpp)
+# The string (src/models/drillstring), the top-drive controllers (src/models/topdrive_controller) and the
+# WOB law of seed 002 (src/models/wob_controller), each over the same FMI layer.
+foreach(_model DrillString TopDriveController WobController)
+  drillstring_add_fmu(${_model} 2 ${_fmi2_platform})
+  drillstring_add_fmu(${_model} 3 ${_fmi3_platform})
+endforeach()
 
 add_custom_target(drillstring_fmus ALL DEPENDS ${DRILLSTRING_FMU_FILES})
 

@@ -1,6 +1,7 @@
-// Writes modelDescription.xml for FMI 2.0 or 3.0 Co-Simulation from the core's variable table
-// (drillstring/variables.hpp) and the FMU layer's additions (fmu/src/model_info.hpp). CMake compiles and
-// runs it at build time, so the description is never kept by hand:
+// Writes modelDescription.xml for FMI 2.0 or 3.0 Co-Simulation from the core's variable tables
+// (drillstring/variables.hpp, controllers.hpp, wob_law.hpp), what each model adds (fmu/src/models/) and
+// what every FMU shares (fmu/src/fmi/description.hpp). CMake compiles and runs it at build time, so the
+// description is never kept by hand:
 //
 //   generate_model_description --fmi-version 2|3 --model DrillString|TopDriveController|WobController
 //                              --version X.Y.Z --output FILE
@@ -22,12 +23,13 @@
 #include <string>
 #include <vector>
 
-#include "controller_instance.hpp"
 #include "drillstring/controllers.hpp"
 #include "drillstring/variables.hpp"
 #include "drillstring/wob_law.hpp"
-#include "model_info.hpp"
-#include "wob_instance.hpp"
+#include "fmi/description.hpp"
+#include "models/drillstring/model_info.hpp"
+#include "models/topdrive_controller/controller_model.hpp"
+#include "models/wob_controller/wob_model.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "case_file.hpp"
+#include "models/drillstring/case_file.hpp"
 
 #include <charconv>
 #include <cmath>

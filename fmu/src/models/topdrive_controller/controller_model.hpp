@@ -1,6 +1,6 @@
 // The TopDriveController FMU's model: drillstring::Controller (the core's discrete-time top-drive
 // controllers) and its variable table (drillstring/controllers.hpp) in the instance of the table-driven
-// models (table_instance.hpp), so the same FMI 2 / FMI 3 glue serves it (model.hpp).
+// models (table_instance.hpp), so the same FMI layer serves it (models/selected_model.hpp).
 //
 // Time. doStep(t, h) first lets the controller take every sample instant t_k ≤ t with the inputs set
 // before the call (the controller samples at the start of the communication step), then the FMU's time
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "drillstring/controllers.hpp"
-#include "table_instance.hpp"
+#include "models/table_driven/table_instance.hpp"
 
 namespace drillstring::fmu {
 
@@ -70,6 +70,6 @@ struct ControllerModel {
 };
 
 using ControllerInstance = TableInstance<ControllerModel>;
-extern template class TableInstance<ControllerModel>;  // compiled once, in controller_instance.cpp
+extern template class TableInstance<ControllerModel>;  // compiled once, in controller_model.cpp
 
 }  // namespace drillstring::fmu

@@ -1,6 +1,6 @@
 // The FMU's model instance, independent of the FMI version: a thin adapter over drillstring::Simulator
-// with no physics in it. fmi2_functions.cpp and fmi3_functions.cpp map the C APIs onto this class;
-// they check the state machine per call, catch every exception and turn it into a logged Error.
+// with no physics in it. The FMI layer (fmu/src/fmi) maps the C APIs onto this class; it checks the
+// state machine per call, catches every exception and turns it into a logged Error.
 //
 // Time. The communication time is t0 + n·dt + r: n = the simulator's integer step count, r the
 // remainder (−1e-9·dt ≤ r < dt), so any positive communication step works without drift. A doStep takes
@@ -25,8 +25,8 @@
 #include "drillstring/simulator.hpp"
 #include "drillstring/state.hpp"
 #include "drillstring/variables.hpp"
-#include "instance_base.hpp"
-#include "model_info.hpp"
+#include "fmi/instance_base.hpp"
+#include "models/drillstring/model_info.hpp"
 
 namespace drillstring::fmu {
 

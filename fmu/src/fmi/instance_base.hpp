@@ -1,7 +1,7 @@
-// What every FMU model instance shares, whatever its model (DrillString: instance.hpp; the small
-// table-driven models TopDriveController and WobController: table_instance.hpp): status and mode
-// numbering, the error type the glue turns into a logged Error, logging (InstanceLog), the instance's
-// identity, mode and experiment (InstanceBase), and the framing of a serialized FMU state.
+// What every FMU model instance shares, whatever its model (DrillString: models/drillstring/instance.hpp;
+// TopDriveController and WobController: models/table_driven/table_instance.hpp): status and mode
+// numbering, the error type the FMI layer turns into a logged Error, logging (InstanceLog), the
+// instance's identity, mode and experiment (InstanceBase), and the framing of a serialized FMU state.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -10,14 +10,14 @@
 #include <string>
 
 #include "drillstring/bytes.hpp"
-#include "model_info.hpp"
+#include "fmi/description.hpp"
 
 namespace drillstring::fmu {
 
 // Same numbering as fmi2Status and fmi3Status.
 enum class Status : int { OK = 0, Warning = 1, Discard = 2, Error = 3, Fatal = 4 };
 
-// Instance modes; bit values so that the glue can keep a mask of the modes each function allows.
+// Instance modes; bit values so that the FMI layer can keep a mask of the modes each function allows.
 enum class Mode : unsigned {
     Instantiated = 1u << 0,
     Initialization = 1u << 1,
@@ -27,7 +27,7 @@ enum class Mode : unsigned {
 };
 const char* to_string(Mode m);
 
-// A failed call: the glue logs the message under logStatusError and returns Error.
+// A failed call: the FMI layer logs the message under logStatusError and returns Error.
 class FmuError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
@@ -56,7 +56,7 @@ std::string g17(double x);
 void check_experiment(double start_time, bool stop_defined, double stop_time);
 
 // The identity, mode, logging and experiment of an instance; the model classes derive from it and add
-// the life cycle, the values and the FMU state (the interface the glue in fmi2/fmi3_functions.cpp calls).
+// the life cycle, the values and the FMU state (the interface the FMI layer, fmi/api.cpp, calls).
 class InstanceBase {
 public:
     // `fmi_version` (2 or 3) only chooses the type names used in messages and whether vr 0 is `time`.

@@ -7,18 +7,11 @@
 #include <new>
 #include <string>
 
-#include "instance_base.hpp"
+#include "fmi/instance_base.hpp"
 
 // Every helper below is generic over the model instance type (Instance for DrillString, ControllerInstance
 // and WobInstance for the small models): anything with mode(), set_mode(), logging() and log() (InstanceBase).
 namespace drillstring::fmu::glue {
-
-// "file:///a/b%20c/" → "/a/b c/" (with a trailing '/'); "" when the URI is not a local file URI.
-std::string file_uri_to_path(const char* uri);
-// A native directory path with a trailing '/' ("" for NULL or empty).
-std::string directory_path(const char* path);
-// printf-style loggers (FMI 2) would interpret '%' in our messages.
-std::string escape_percent(const std::string& s);
 
 constexpr unsigned mask(Mode m) { return static_cast<unsigned>(m); }
 inline constexpr unsigned kAnyMode = ~0u;

@@ -1,7 +1,6 @@
-#include "model_info.hpp"
+#include "models/drillstring/model_info.hpp"
 
 #include <cstdio>
-#include <cstring>
 
 #include "drillstring/hash.hpp"
 #include "drillstring/variables.hpp"
@@ -14,15 +13,6 @@ const ExtraVariable kExtras[] = {
      "TOML case file whose [[sections]] (and [side_friction_profile]) override the geometry, read at "
      "initialisation; a relative path is resolved against the FMU's resources folder; empty = none"},
 };
-
-const LogCategoryInfo kCategories[kLogCategoryCount] = {
-    {"logEvents", "Life cycle: instantiation, initialisation (built grid, case file), termination, reset"},
-    {"logStatusWarning", "Calls that return Warning, with the reason"},
-    {"logStatusError", "Calls that return Error, with the reason (logged even when loggingOn is false, "
-                       "unless switched off with SetDebugLogging)"},
-    {"logCalls", "Every FMI call with its arguments (verbose)"},
-};
-
 
 }  // namespace
 
@@ -53,15 +43,6 @@ std::string instantiation_token() {
         }
     }
     return drillstring::format_guid(a.h, b.h);
-}
-
-const LogCategoryInfo& log_category(int index) { return kCategories[index]; }
-
-int find_log_category(const char* name) {
-    if (!name) return -1;
-    for (int i = 0; i < kLogCategoryCount; ++i)
-        if (std::strcmp(kCategories[i].name, name) == 0) return i;
-    return -1;
 }
 
 }  // namespace drillstring::fmu

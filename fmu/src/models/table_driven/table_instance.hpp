@@ -1,8 +1,8 @@
-// The model instance of the small table-driven FMUs (TopDriveController: controller_instance.*,
-// WobController: wob_instance.*): a thin adapter over one core object (the "law": drillstring::Controller,
-// drillstring::WobLaw) and its variable table (drillstring/table.hpp), with the life cycle, strictness,
-// logging and FMU state of the DrillString FMU's Instance, so the same FMI 2 / FMI 3 glue serves all
-// (model.hpp). Written once here; a model M says only what is its own:
+// The model instance of the small table-driven FMUs (TopDriveController: models/topdrive_controller,
+// WobController: models/wob_controller): a thin adapter over one core object (the "law":
+// drillstring::Controller, drillstring::WobLaw) and its variable table (drillstring/table.hpp), with the
+// life cycle, strictness, logging and FMU state of the DrillString FMU's Instance, so the same FMI layer
+// serves all (models/selected_model.hpp). Written once here; a model M says only what is its own:
 //
 //   Parameters, Law, LawState            the core's types (Law: parameters(), state(), built from Parameters)
 //   kInputCount                          the table's inputs; the instance holds them in table order
@@ -35,8 +35,7 @@
 #include "drillstring/errors.hpp"
 #include "drillstring/hash.hpp"
 #include "drillstring/table.hpp"
-#include "instance_base.hpp"
-#include "model_info.hpp"
+#include "fmi/instance_base.hpp"
 
 namespace drillstring::fmu {
 

@@ -1,7 +1,7 @@
 // The WobController FMU's model: drillstring::WobLaw (the WOB law of seed 002, W(ω) = K_w·|ω| + W_0,
 // drillstring/wob_law.hpp) and its variable table in the instance of the table-driven models
 // (table_instance.hpp), with the same life cycle, strictness and logging as the DrillString and
-// TopDriveController FMUs, so the same FMI 2 / FMI 3 glue serves all three (model.hpp).
+// TopDriveController FMUs, so the same FMI layer serves all three (models/selected_model.hpp).
 //
 // Time. doStep(t, h) first lets the law take its sample instants ≤ t with the input set before the call
 // (wob.period 0: one sample per doStep; otherwise the instants t0 + n·wob.period, t0 the experiment's
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "drillstring/wob_law.hpp"
-#include "table_instance.hpp"
+#include "models/table_driven/table_instance.hpp"
 
 namespace drillstring::fmu {
 
@@ -71,6 +71,6 @@ struct WobModel {
 };
 
 using WobInstance = TableInstance<WobModel>;
-extern template class TableInstance<WobModel>;  // compiled once, in wob_instance.cpp
+extern template class TableInstance<WobModel>;  // compiled once, in wob_model.cpp
 
 }  // namespace drillstring::fmu

@@ -6,8 +6,9 @@
 #include <string>
 
 #include "fmi2Functions.h"
-#include "glue.hpp"
-#include "model.hpp"
+#include "fmi/call_guard.hpp"
+#include "fmi/importer_strings.hpp"
+#include "models/selected_model.hpp"
 
 using drillstring::fmu::FmuError;
 using Instance = drillstring::fmu::ModelInstance;  // DrillString or TopDriveController (model.hpp)
@@ -79,7 +80,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     const std::string name = instanceName ? instanceName : "";
     auto fail = [&](const std::string& message) -> fmi2Component {
         if (cb.logger) {
-            const std::string m = glue::escape_percent("fmi2Instantiate: " + message);
+            const std::string m = fmu::escape_percent("fmi2Instantiate: " + message);
             cb.logger(cb.componentEnvironment, name.empty() ? "?" : name.c_str(), fmi2Error, "logStatusError",
                       m.c_str());
         }
@@ -93,11 +94,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (!fmuGUID || token != fmuGUID)
             return fail(std::string("GUID '") + (fmuGUID ? fmuGUID : "(null)") + "' does not match this FMU's '" +
                         token + "' (a modelDescription.xml from another build?)");
-        const std::string resources = glue::file_uri_to_path(fmuResourceLocation);
+        const std::string resources = fmu::file_uri_to_path(fmuResourceLocation);
         fmu::LogSink sink;
         if (cb.logger) {
             sink = [cb, name](Status status, const char* category, const std::string& message) {
-                const std::string m = glue::escape_percent(message);
+                const std::string m = fmu::escape_percent(message);
                 cb.logger(cb.componentEnvironment, name.c_str(), static_cast<fmi2Status>(static_cast<int>(status)),
                           category, m.c_str());
             };

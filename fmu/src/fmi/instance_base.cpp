@@ -1,4 +1,4 @@
-#include "instance_base.hpp"
+#include "fmi/instance_base.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
-// What the FMU adds to the core's variable table (cpp/include/drillstring/variables.hpp), and the facts
-// about the model that both the FMI glue and the modelDescription.xml generator need. The generator and
-// the binaries compile this same file, so the description cannot drift from the code.
+// What the DrillString FMU adds to the core's variable table (cpp/include/drillstring/variables.hpp), and
+// the facts about the model that both its instance and the modelDescription.xml generator need. The
+// generator and the binaries compile this same file, so the description cannot drift from the code.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -13,9 +13,6 @@ inline constexpr const char* kModelName = "DrillString";
 inline constexpr const char* kModelDescription =
     "Torsional drill-string dynamics: exact characteristic-grid wave solver with set-valued side and bit "
     "friction (drillstring core)";
-
-// FMI 3's independent variable.
-inline constexpr std::uint32_t kTimeValueReference = 0;
 
 // Variables of the FMU layer only, outside the core table. Their value references start at 1000 so that
 // growth of the core table (vr = 1 ... variable_count()) never moves them.
@@ -37,20 +34,5 @@ const ExtraVariable* find_extra_variable(std::uint32_t value_reference);
 // The GUID (FMI 2) / instantiationToken (FMI 3): a hash of drillstring::instantiation_token() (itself a
 // hash of the core table) and of the FMU's own variables, "{8-4-4-4-12}".
 std::string instantiation_token();
-
-// Log categories, in the order of LogCategories in modelDescription.xml.
-enum LogCategory : int { kLogEvents = 0, kLogStatusWarning, kLogStatusError, kLogCalls, kLogCategoryCount };
-struct LogCategoryInfo {
-    const char* name;
-    const char* description;
-};
-const LogCategoryInfo& log_category(int index);
-// -1 if `name` is not a category.
-int find_log_category(const char* name);
-
-// DefaultExperiment.
-inline constexpr double kDefaultStartTime = 0.0;
-inline constexpr double kDefaultStopTime = 10.0;
-inline constexpr double kDefaultStepSize = 1e-3;
 
 }  // namespace drillstring::fmu

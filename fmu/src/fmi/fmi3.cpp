@@ -7,8 +7,9 @@
 #include <string>
 
 #include "fmi3Functions.h"
-#include "glue.hpp"
-#include "model.hpp"
+#include "fmi/call_guard.hpp"
+#include "fmi/importer_strings.hpp"
+#include "models/selected_model.hpp"
 
 using drillstring::fmu::FmuError;
 using Instance = drillstring::fmu::ModelInstance;  // DrillString or TopDriveController (model.hpp)
@@ -148,7 +149,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
                            message.c_str());
             };
         }
-        const std::string resources = glue::directory_path(resourcePath);
+        const std::string resources = fmu::directory_path(resourcePath);
         auto inst = std::make_unique<Instance>(3, name, resources, loggingOn, std::move(sink));
         inst->log(fmu::kLogEvents, Status::OK,
                   "instantiated (FMI 3.0 Co-Simulation), resources: " + (resources.empty() ? "(none)" : resources));

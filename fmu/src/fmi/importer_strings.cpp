@@ -1,8 +1,6 @@
-#include "glue.hpp"
+#include "fmi/importer_strings.hpp"
 
-#include <cstring>
-
-namespace drillstring::fmu::glue {
+namespace drillstring::fmu {
 
 namespace {
 int hex_value(char c) {
@@ -57,4 +55,4 @@ std::string escape_percent(const std::string& s) {
     return out;
 }
 
-}  // namespace drillstring::fmu::glue
+}  // namespace drillstring::fmu

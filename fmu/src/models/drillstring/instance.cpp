@@ -1,4 +1,4 @@
-#include "instance.hpp"
+#include "models/drillstring/instance.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "case_file.hpp"
+#include "models/drillstring/case_file.hpp"
 #include "drillstring/bytes.hpp"
 #include "drillstring/errors.hpp"
 
