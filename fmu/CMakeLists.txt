@@ -88,19 +88,26 @@ drillstring_fmu_part(drillstring_fmu_models)
 add_executable(drillstring_fmu_generator generator/generate_model_description.cpp)
 target_link_libraries(drillstring_fmu_generator PRIVATE drillstring_fmu_models)
 
+# The version-neutral FMI API (src/fmi/api.cpp) over one model, compiled once and linked into both of the
+# model's binaries; DS_FMU_MODEL_<MODEL> picks the model (src/models/selected_model.hpp).
+function(drillstring_add_fmi_api MODEL)
+  add_library(${MODEL}_fmi_api OBJECT src/fmi/api.cpp)
+  target_link_libraries(${MODEL}_fmi_api PUBLIC drillstring_fmu_models)
+  string(TOUPPER "${MODEL}" _model_upper)
+  target_compile_definitions(${MODEL}_fmi_api PRIVATE DS_FMU_MODEL_${_model_upper})
+  drillstring_fmu_part(${MODEL}_fmi_api)
+endfunction()
+
 set(DRILLSTRING_FMU_FILES "" CACHE INTERNAL "")
 
-# One FMU: <model>-fmi<version>.fmu with modelDescription.xml and binaries/<platform>/<model>.so.
+# One FMU: <model>-fmi<version>.fmu with modelDescription.xml and binaries/<platform>/<model>.so, the
+# binary being the version's forwarders (src/fmi/fmi<version>.cpp) over the model's API objects.
 function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM)
   set(_stage ${CMAKE_CURRENT_BINARY_DIR}/${MODEL}-fmi${FMI_VERSION})
   set(_target ${MODEL}_fmi${FMI_VERSION})
   add_library(${_target} MODULE src/fmi/fmi${FMI_VERSION}.cpp)
   target_include_directories(${_target} PRIVATE ${_fmi_dir})
-  target_link_libraries(${_target} PRIVATE drillstring_fmu_models)
-  # The FMI layer is generic over the model instance (src/models/selected_model.hpp): DS_FMU_MODEL_<MODEL>
-  # picks it.
-  string(TOUPPER "${MODEL}" _model_upper)
-  target_compile_definitions(${_target} PRIVATE DS_FMU_MODEL_${_model_upper})
+  target_link_libraries(${_target} PRIVATE ${MODEL}_fmi_api drillstring_fmu_models)
   set_target_properties(${_target} PROPERTIES
     OUTPUT_NAME ${MODEL}
     PREFIX ""
@@ -144,6 +151,7 @@ endfunction()
 # The string (src/models/drillstring), the top-drive controllers (src/models/topdrive_controller) and the
 # WOB law of seed 002 (src/models/wob_controller), each over the same FMI layer.
 foreach(_model DrillString TopDriveController WobController)
+  drillstring_add_fmi_api(${_model})
   drillstring_add_fmu(${_model} 2 ${_fmi2_platform})
   drillstring_add_fmu(${_model} 3 ${_fmi3_platform})
 endforeach()

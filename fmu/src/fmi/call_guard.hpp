@@ -1,5 +1,7 @@
-// Pieces shared by the FMI 2 and FMI 3 glue: the call guard (state machine check, exception barrier,
-// logging of the reason), the resource-location conversion and call tracing.
+// The guard around every FMI call (api.cpp): the mode check against the call's row of call_modes.hpp,
+// the exception barrier and the logging of the reason of every failure, and the tracing of calls.
+// Generic over the model instance type: anything with mode(), set_mode(), logging() and log()
+// (InstanceBase).
 #pragma once
 #include <cstdarg>
 #include <cstdio>
@@ -7,14 +9,10 @@
 #include <new>
 #include <string>
 
+#include "fmi/call_modes.hpp"
 #include "fmi/instance_base.hpp"
 
-// Every helper below is generic over the model instance type (Instance for DrillString, ControllerInstance
-// and WobInstance for the small models): anything with mode(), set_mode(), logging() and log() (InstanceBase).
-namespace drillstring::fmu::glue {
-
-constexpr unsigned mask(Mode m) { return static_cast<unsigned>(m); }
-inline constexpr unsigned kAnyMode = ~0u;
+namespace drillstring::fmu {
 
 // Logs a call with its arguments under logCalls (formatted only when that category is on).
 template <class Inst>
@@ -31,6 +29,17 @@ inline void trace(const Inst& inst, const char* fmt, ...) {
     inst.log(kLogCalls, Status::OK, buf);
 }
 
+// The one check of the state machine: whether `function` may be called in the instance's mode (`allowed`:
+// its row of kCallModes). If not, logs "<function>: not allowed in <mode>" under logStatusError and puts
+// the instance into Mode::Error; the call then returns Error.
+template <class Inst>
+bool check_mode(Inst& inst, const char* function, unsigned allowed) {
+    if (mode_bit(inst.mode()) & allowed) return true;
+    inst.log(kLogStatusError, Status::Error, std::string(function) + ": not allowed in " + to_string(inst.mode()));
+    if (inst.mode() != Mode::Error) inst.set_mode(Mode::Error);
+    return false;
+}
+
 // Runs `body(inst)` if the instance is in one of the `allowed` modes. Any failure (a wrong mode, an
 // exception of any kind) is logged under logStatusError with the function's name and puts the instance
 // into Mode::Error; nothing is thrown across the C boundary.
@@ -38,12 +47,7 @@ template <class Inst, class Body>
 Status guarded(Inst* inst, const char* function, unsigned allowed, Body&& body) noexcept {
     if (!inst) return Status::Error;
     try {
-        if (!(mask(inst->mode()) & allowed)) {
-            inst->log(kLogStatusError, Status::Error,
-                      std::string(function) + ": not allowed in " + to_string(inst->mode()));
-            if (inst->mode() != Mode::Error) inst->set_mode(Mode::Error);
-            return Status::Error;
-        }
+        if (!check_mode(*inst, function, allowed)) return Status::Error;
         const Status s = body(*inst);
         if (s >= Status::Error) inst->set_mode(Mode::Error);
         return s;
@@ -61,13 +65,4 @@ Status guarded(Inst* inst, const char* function, unsigned allowed, Body&& body) 
     return Status::Error;
 }
 
-// For functions the FMU does not support: logs why and returns Error.
-template <class Inst>
-inline Status unsupported(Inst* inst, const char* function, const char* why) noexcept {
-    return guarded(inst, function, kAnyMode, [&](Inst& i) {
-        i.log(kLogStatusError, Status::Error, std::string(function) + ": not supported: " + why);
-        return Status::Error;
-    });
-}
-
-}  // namespace drillstring::fmu::glue
+}  // namespace drillstring::fmu

@@ -1,92 +1,44 @@
-// FMI 3.0 Co-Simulation API over drillstring::fmu::Instance. Every function of fmi3Functions.h is
-// exported; those this FMU does not support (Model Exchange, Scheduled Execution, event mode, clocks,
+// FMI 3.0 Co-Simulation: every function of fmi3Functions.h is exported. Those the FMU supports convert
+// their arguments and forward to the version-neutral API (api.hpp), whose call names its row of allowed
+// modes (call_modes.hpp); those it does not (Model Exchange, Scheduled Execution, event mode, clocks,
 // configuration mode, derivatives, intermediate update) log why and return fmi3Error (or NULL for the
-// instantiation functions). No physics here (see instance.hpp).
-#include <cstring>
-#include <memory>
+// instantiation functions).
 #include <string>
+#include <type_traits>
+#include <utility>
 
-#include "fmi3Functions.h"
-#include "fmi/call_guard.hpp"
+#include "fmi/api.hpp"
 #include "fmi/importer_strings.hpp"
-#include "models/selected_model.hpp"
+#include "fmi3Functions.h"
 
-using drillstring::fmu::FmuError;
-using Instance = drillstring::fmu::ModelInstance;  // DrillString or TopDriveController (model.hpp)
-using drillstring::fmu::Mode;
+namespace api = drillstring::fmu::api;
 using drillstring::fmu::Status;
-namespace glue = drillstring::fmu::glue;
-namespace fmu = drillstring::fmu;
 
 namespace {
 
-constexpr unsigned kInstantiated = glue::mask(Mode::Instantiated);
-constexpr unsigned kInit = glue::mask(Mode::Initialization);
-constexpr unsigned kStep = glue::mask(Mode::Step);
-constexpr unsigned kTerminated = glue::mask(Mode::Terminated);
-constexpr unsigned kError = glue::mask(Mode::Error);
-constexpr unsigned kAny = glue::kAnyMode;
+static_assert(std::is_same_v<fmi3Int32, std::int32_t> && std::is_same_v<fmi3ValueReference, std::uint32_t> &&
+                  std::is_same_v<fmi3Float64, double> && std::is_same_v<fmi3Boolean, bool>,
+              "fmi3 types as the version-neutral API takes them");
 
-// Allowed modes per function (FMI 3.0, state machine of a Co-Simulation FMU without event mode).
-constexpr unsigned kEnterInit = kInstantiated;
-constexpr unsigned kExitInit = kInit;
-constexpr unsigned kTerminate = kStep;
-// In Instantiated only parameters and inputs can be read (Instance refuses outputs there).
-constexpr unsigned kGet = kInstantiated | kInit | kStep | kTerminated | kError;
-constexpr unsigned kSet = kInstantiated | kInit | kStep;  // per variable: parameters only before exitInit
-constexpr unsigned kGetState = kInstantiated | kInit | kStep | kTerminated;
-constexpr unsigned kSetState = kInstantiated | kInit | kStep | kTerminated | kError;
-constexpr unsigned kDoStep = kStep;
-
-Instance* as_instance(fmi3Instance c) { return static_cast<Instance*>(c); }
 fmi3Status to_fmi3(Status s) { return static_cast<fmi3Status>(static_cast<int>(s)); }
 
-template <class Body>
-fmi3Status call(fmi3Instance c, const char* fn, unsigned allowed, Body&& body) {
-    return to_fmi3(glue::guarded(as_instance(c), fn, allowed, std::forward<Body>(body)));
+fmi3Status unsupported(fmi3Instance instance, const char* fn, const char* why) {
+    return to_fmi3(api::unsupported(instance, fn, why));
 }
 
-fmi3Status unsupported(fmi3Instance c, const char* fn, const char* why) {
-    return to_fmi3(glue::unsupported(as_instance(c), fn, why));
-}
-
-void require(bool ok, const char* what) {
-    if (!ok) throw FmuError(std::string(what) + " must not be NULL");
-}
-
-void check_counts(size_t nvr, size_t nValues) {
-    if (nValues != nvr)
-        throw FmuError("nValues = " + std::to_string(nValues) + " but nValueReferences = " + std::to_string(nvr) +
-                       " (every variable of this FMU is a scalar)");
-}
-
-// Get/Set of a type the FMU has no variable of: an empty call is fine, any reference is an error.
-fmi3Status no_variable_of_type(fmi3Instance c, const char* fn, unsigned allowed, const fmi3ValueReference vr[],
-                               size_t nvr, const char* type) {
-    return call(c, fn, allowed, [&](Instance& i) {
-        glue::trace(i, "%s(nValueReferences=%zu)", fn, nvr);
-        if (nvr == 0) return Status::OK;
-        require(vr, "valueReferences");
-        const auto r = i.lookup(vr[0]);
-        throw FmuError("value reference " + std::to_string(vr[0]) + " (" + r.name() + ") is not a variable of type " +
-                       type + " (this FMU has none)");
-        return Status::Error;
-    });
-}
-
-fmi3Instance refuse_instantiation(const char* fn, fmi3String instanceName, fmi3InstanceEnvironment env,
-                                  fmi3LogMessageCallback logMessage, const char* why) {
-    if (logMessage) {
-        try {
-            const std::string m = std::string(fn) + ": instance '" + (instanceName ? instanceName : "?") + "': " + why;
-            logMessage(env, fmi3Error, "logStatusError", m.c_str());
-        } catch (...) {
-        }
+// Logs why no instance was made (under logStatusError, with the function and the instance's name).
+void refuse_instantiation(const char* fn, fmi3String instanceName, fmi3InstanceEnvironment env,
+                          fmi3LogMessageCallback logMessage, const std::string& why) {
+    if (!logMessage) return;
+    try {
+        const std::string m = std::string(fn) + ": instance '" + (instanceName ? instanceName : "?") + "': " + why;
+        logMessage(env, fmi3Error, "logStatusError", m.c_str());
+    } catch (...) {
     }
-    return nullptr;
 }
 
 constexpr const char* kNoModelExchange = "this FMU is Co-Simulation only (no Model Exchange interface)";
+constexpr const char* kNoScheduledExecution = "this FMU is Co-Simulation only (no Scheduled Execution interface)";
 constexpr const char* kNoClocks = "this FMU has no clocks";
 constexpr const char* kNoEventMode = "hasEventMode is false: this FMU has no event mode";
 
@@ -98,11 +50,8 @@ const char* fmi3GetVersion(void) { return fmi3Version; }
 
 fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, size_t nCategories,
                                const fmi3String categories[]) {
-    return call(instance, "fmi3SetDebugLogging", kAny, [&](Instance& i) {
-        const Status s = i.set_debug_logging(loggingOn, nCategories, categories);
-        glue::trace(i, "fmi3SetDebugLogging(loggingOn=%d, nCategories=%zu)", static_cast<int>(loggingOn), nCategories);
-        return s;
-    });
+    return to_fmi3(api::set_debug_logging(DS_FMI_CALL(instance, fmi3SetDebugLogging), loggingOn, nCategories,
+                                          categories));
 }
 
 fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String instantiationToken,
@@ -110,8 +59,9 @@ fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String in
                                           fmi3InstanceEnvironment instanceEnvironment,
                                           fmi3LogMessageCallback logMessage) {
     (void)instantiationToken, (void)resourcePath, (void)visible, (void)loggingOn;
-    return refuse_instantiation("fmi3InstantiateModelExchange", instanceName, instanceEnvironment, logMessage,
-                                kNoModelExchange);
+    refuse_instantiation("fmi3InstantiateModelExchange", instanceName, instanceEnvironment, logMessage,
+                         kNoModelExchange);
+    return nullptr;
 }
 
 fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String instantiationToken,
@@ -124,40 +74,23 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
                                          fmi3IntermediateUpdateCallback intermediateUpdate) {
     (void)visible, (void)earlyReturnAllowed, (void)requiredIntermediateVariables, (void)intermediateUpdate;
     const char* fn = "fmi3InstantiateCoSimulation";
-    const std::string name = instanceName ? instanceName : "";
     try {
-        if (name.empty())
-            return refuse_instantiation(fn, instanceName, instanceEnvironment, logMessage,
-                                        "instanceName must be a non-empty string");
-        const std::string token = fmu::model_instantiation_token();
-        if (!instantiationToken || token != instantiationToken)
-            return refuse_instantiation(
-                fn, instanceName, instanceEnvironment, logMessage,
-                (std::string("instantiationToken '") + (instantiationToken ? instantiationToken : "(null)") +
-                 "' does not match this FMU's '" + token + "' (a modelDescription.xml from another build?)")
-                    .c_str());
-        if (eventModeUsed)
-            return refuse_instantiation(fn, instanceName, instanceEnvironment, logMessage,
-                                        "eventModeUsed must be false: hasEventMode is false");
-        if (nRequiredIntermediateVariables > 0)
-            return refuse_instantiation(fn, instanceName, instanceEnvironment, logMessage,
-                                        "providesIntermediateUpdate is false: no intermediate variables");
-        fmu::LogSink sink;
-        if (logMessage) {
+        const char* refusal =
+            eventModeUsed                       ? "eventModeUsed must be false: hasEventMode is false"
+            : nRequiredIntermediateVariables > 0 ? "providesIntermediateUpdate is false: no intermediate variables"
+                                                 : nullptr;
+        drillstring::fmu::LogSink sink;
+        if (logMessage)
             sink = [logMessage, instanceEnvironment](Status status, const char* category, const std::string& message) {
-                logMessage(instanceEnvironment, static_cast<fmi3Status>(static_cast<int>(status)), category,
-                           message.c_str());
+                logMessage(instanceEnvironment, to_fmi3(status), category, message.c_str());
             };
-        }
-        const std::string resources = fmu::directory_path(resourcePath);
-        auto inst = std::make_unique<Instance>(3, name, resources, loggingOn, std::move(sink));
-        inst->log(fmu::kLogEvents, Status::OK,
-                  "instantiated (FMI 3.0 Co-Simulation), resources: " + (resources.empty() ? "(none)" : resources));
-        return inst.release();
-    } catch (const std::exception& e) {
-        return refuse_instantiation(fn, instanceName, instanceEnvironment, logMessage, e.what());
-    } catch (...) {
-        return refuse_instantiation(fn, instanceName, instanceEnvironment, logMessage, "unknown error");
+        return api::instantiate({3, instanceName, "instantiationToken", instantiationToken, refusal,
+                                 "resourcePath", resourcePath, &drillstring::fmu::directory_path, loggingOn},
+                                std::move(sink), [&](const std::string& why) {
+                                    refuse_instantiation(fn, instanceName, instanceEnvironment, logMessage, why);
+                                });
+    } catch (...) {  // out of memory before there was anything to log with
+        return nullptr;
     }
 }
 
@@ -169,39 +102,21 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
                                                fmi3UnlockPreemptionCallback unlockPreemption) {
     (void)instantiationToken, (void)resourcePath, (void)visible, (void)loggingOn, (void)clockUpdate,
         (void)lockPreemption, (void)unlockPreemption;
-    return refuse_instantiation("fmi3InstantiateScheduledExecution", instanceName, instanceEnvironment, logMessage,
-                                "this FMU is Co-Simulation only (no Scheduled Execution interface)");
+    refuse_instantiation("fmi3InstantiateScheduledExecution", instanceName, instanceEnvironment, logMessage,
+                         kNoScheduledExecution);
+    return nullptr;
 }
 
-void fmi3FreeInstance(fmi3Instance instance) {
-    if (!instance) return;
-    try {
-        as_instance(instance)->log(fmu::kLogEvents, Status::OK, "freed");
-    } catch (...) {
-    }
-    delete as_instance(instance);
-}
+void fmi3FreeInstance(fmi3Instance instance) { api::free_instance(instance); }
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
                                        fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
-    return call(instance, "fmi3EnterInitializationMode", kEnterInit, [&](Instance& i) {
-        glue::trace(i, "fmi3EnterInitializationMode(toleranceDefined=%d, tolerance=%.17g, startTime=%.17g, "
-                       "stopTimeDefined=%d, stopTime=%.17g)",
-                    static_cast<int>(toleranceDefined), tolerance, startTime, static_cast<int>(stopTimeDefined),
-                    stopTime);
-        // The solver is exact on its grid: there is no tolerance to use.
-        i.setup_experiment(startTime, stopTimeDefined, stopTime);
-        i.enter_initialization();
-        return Status::OK;
-    });
+    return to_fmi3(api::enter_initialization_mode(DS_FMI_CALL(instance, fmi3EnterInitializationMode),
+                                                  {toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime}));
 }
 
 fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
-    return call(instance, "fmi3ExitInitializationMode", kExitInit, [&](Instance& i) {
-        glue::trace(i, "fmi3ExitInitializationMode()");
-        i.exit_initialization();
-        return Status::OK;
-    });
+    return to_fmi3(api::exit_initialization_mode(DS_FMI_CALL(instance, fmi3ExitInitializationMode)));
 }
 
 fmi3Status fmi3EnterEventMode(fmi3Instance instance) {
@@ -209,168 +124,84 @@ fmi3Status fmi3EnterEventMode(fmi3Instance instance) {
 }
 
 fmi3Status fmi3Terminate(fmi3Instance instance) {
-    return call(instance, "fmi3Terminate", kTerminate, [&](Instance& i) {
-        glue::trace(i, "fmi3Terminate()");
-        i.terminate();
-        i.log(fmu::kLogEvents, Status::OK, "terminated");
-        return Status::OK;
-    });
+    return to_fmi3(api::terminate(DS_FMI_CALL(instance, fmi3Terminate)));
 }
 
-fmi3Status fmi3Reset(fmi3Instance instance) {
-    return call(instance, "fmi3Reset", kAny, [&](Instance& i) {
-        glue::trace(i, "fmi3Reset()");
-        i.reset();
-        i.log(fmu::kLogEvents, Status::OK, "reset");
-        return Status::OK;
-    });
-}
+fmi3Status fmi3Reset(fmi3Instance instance) { return to_fmi3(api::reset(DS_FMI_CALL(instance, fmi3Reset))); }
 
-// --- getters
-fmi3Status fmi3GetFloat32(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, fmi3Float32 values[],
-                          size_t nValues) {
-    (void)values, (void)nValues;
-    return no_variable_of_type(instance, "fmi3GetFloat32", kGet, vr, nvr, "Float32");
-}
-
+// --- getters and setters: Float64, Int32 and String have variables; any other type has none (an empty
+// call is fine, a value reference an Error naming it).
 fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, fmi3Float64 values[],
                           size_t nValues) {
-    return call(instance, "fmi3GetFloat64", kGet, [&](Instance& i) {
-        glue::trace(i, "fmi3GetFloat64(nValueReferences=%zu)", nvr);
-        check_counts(nvr, nValues);
-        if (nvr == 0) return Status::OK;
-        require(vr, "valueReferences");
-        require(values, "values");
-        for (size_t k = 0; k < nvr; ++k) values[k] = i.get_float(vr[k]);
-        return Status::OK;
-    });
+    return to_fmi3(api::get_float64(DS_FMI_CALL(instance, fmi3GetFloat64), vr, nvr, values, nValues));
 }
-
-#define DS_NO_GET(T, NAME)                                                                                       \
-    fmi3Status fmi3Get##NAME(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, T values[],      \
-                             size_t nValues) {                                                                   \
-        (void)values, (void)nValues;                                                                            \
-        return no_variable_of_type(instance, "fmi3Get" #NAME, kGet, vr, nvr, #NAME);                            \
-    }
-DS_NO_GET(fmi3Int8, Int8)
-DS_NO_GET(fmi3UInt8, UInt8)
-DS_NO_GET(fmi3Int16, Int16)
-DS_NO_GET(fmi3UInt16, UInt16)
-DS_NO_GET(fmi3UInt32, UInt32)
-DS_NO_GET(fmi3Int64, Int64)
-DS_NO_GET(fmi3UInt64, UInt64)
-DS_NO_GET(fmi3Boolean, Boolean)
-#undef DS_NO_GET
 
 fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, fmi3Int32 values[],
                         size_t nValues) {
-    return call(instance, "fmi3GetInt32", kGet, [&](Instance& i) {
-        glue::trace(i, "fmi3GetInt32(nValueReferences=%zu)", nvr);
-        check_counts(nvr, nValues);
-        if (nvr == 0) return Status::OK;
-        require(vr, "valueReferences");
-        require(values, "values");
-        for (size_t k = 0; k < nvr; ++k) values[k] = static_cast<fmi3Int32>(i.get_integer(vr[k]));
-        return Status::OK;
-    });
+    return to_fmi3(api::get_int32(DS_FMI_CALL(instance, fmi3GetInt32), vr, nvr, values, nValues));
 }
 
 fmi3Status fmi3GetString(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, fmi3String values[],
                          size_t nValues) {
-    return call(instance, "fmi3GetString", kGet, [&](Instance& i) {
-        glue::trace(i, "fmi3GetString(nValueReferences=%zu)", nvr);
-        check_counts(nvr, nValues);
-        if (nvr == 0) return Status::OK;
-        require(vr, "valueReferences");
-        require(values, "values");
-        for (size_t k = 0; k < nvr; ++k) values[k] = i.get_string(vr[k]).c_str();
-        return Status::OK;
-    });
-}
-
-fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, size_t valueSizes[],
-                         fmi3Binary values[], size_t nValues) {
-    (void)valueSizes, (void)values, (void)nValues;
-    return no_variable_of_type(instance, "fmi3GetBinary", kGet, vr, nvr, "Binary");
-}
-
-fmi3Status fmi3GetClock(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, fmi3Clock values[]) {
-    (void)values;
-    return no_variable_of_type(instance, "fmi3GetClock", kGet, vr, nvr, "Clock");
-}
-
-// --- setters
-fmi3Status fmi3SetFloat32(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
-                          const fmi3Float32 values[], size_t nValues) {
-    (void)values, (void)nValues;
-    return no_variable_of_type(instance, "fmi3SetFloat32", kSet, vr, nvr, "Float32");
+    return to_fmi3(api::get_string(DS_FMI_CALL(instance, fmi3GetString), vr, nvr, values, nValues));
 }
 
 fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
                           const fmi3Float64 values[], size_t nValues) {
-    return call(instance, "fmi3SetFloat64", kSet, [&](Instance& i) {
-        glue::trace(i, "fmi3SetFloat64(nValueReferences=%zu%s%.17g)", nvr, nvr ? ", values[0]=" : "",
-                    nvr && values ? values[0] : 0.0);
-        check_counts(nvr, nValues);
-        if (nvr == 0) return Status::OK;
-        require(vr, "valueReferences");
-        require(values, "values");
-        for (size_t k = 0; k < nvr; ++k) i.set_float(vr[k], values[k]);
-        return Status::OK;
-    });
+    return to_fmi3(api::set_float64(DS_FMI_CALL(instance, fmi3SetFloat64), vr, nvr, values, nValues));
 }
-
-#define DS_NO_SET(T, NAME)                                                                                       \
-    fmi3Status fmi3Set##NAME(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, const T values[], \
-                             size_t nValues) {                                                                   \
-        (void)values, (void)nValues;                                                                            \
-        return no_variable_of_type(instance, "fmi3Set" #NAME, kSet, vr, nvr, #NAME);                            \
-    }
-DS_NO_SET(fmi3Int8, Int8)
-DS_NO_SET(fmi3UInt8, UInt8)
-DS_NO_SET(fmi3Int16, Int16)
-DS_NO_SET(fmi3UInt16, UInt16)
-DS_NO_SET(fmi3UInt32, UInt32)
-DS_NO_SET(fmi3Int64, Int64)
-DS_NO_SET(fmi3UInt64, UInt64)
-DS_NO_SET(fmi3Boolean, Boolean)
-#undef DS_NO_SET
 
 fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, const fmi3Int32 values[],
                         size_t nValues) {
-    return call(instance, "fmi3SetInt32", kSet, [&](Instance& i) {
-        glue::trace(i, "fmi3SetInt32(nValueReferences=%zu)", nvr);
-        check_counts(nvr, nValues);
-        if (nvr == 0) return Status::OK;
-        require(vr, "valueReferences");
-        require(values, "values");
-        for (size_t k = 0; k < nvr; ++k) i.set_integer(vr[k], values[k]);
-        return Status::OK;
-    });
+    return to_fmi3(api::set_int32(DS_FMI_CALL(instance, fmi3SetInt32), vr, nvr, values, nValues));
 }
 
 fmi3Status fmi3SetString(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, const fmi3String values[],
                          size_t nValues) {
-    return call(instance, "fmi3SetString", kSet, [&](Instance& i) {
-        glue::trace(i, "fmi3SetString(nValueReferences=%zu)", nvr);
-        check_counts(nvr, nValues);
-        if (nvr == 0) return Status::OK;
-        require(vr, "valueReferences");
-        require(values, "values");
-        for (size_t k = 0; k < nvr; ++k) i.set_string(vr[k], values[k]);
-        return Status::OK;
-    });
+    return to_fmi3(api::set_string(DS_FMI_CALL(instance, fmi3SetString), vr, nvr, values, nValues));
+}
+
+// The types without variables, each a pair of a getter and a setter.
+#define DS_NO_VARIABLES_OF(T, NAME)                                                                              \
+    fmi3Status fmi3Get##NAME(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, T values[],      \
+                             size_t nValues) {                                                                   \
+        (void)nValues;                                                                                          \
+        return to_fmi3(api::no_variable_of_type(DS_FMI_CALL(instance, fmi3Get##NAME), vr, nvr, values, #NAME)); \
+    }                                                                                                            \
+    fmi3Status fmi3Set##NAME(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, const T values[], \
+                             size_t nValues) {                                                                   \
+        (void)nValues;                                                                                          \
+        return to_fmi3(api::no_variable_of_type(DS_FMI_CALL(instance, fmi3Set##NAME), vr, nvr, values, #NAME)); \
+    }
+DS_NO_VARIABLES_OF(fmi3Float32, Float32)
+DS_NO_VARIABLES_OF(fmi3Int8, Int8)
+DS_NO_VARIABLES_OF(fmi3UInt8, UInt8)
+DS_NO_VARIABLES_OF(fmi3Int16, Int16)
+DS_NO_VARIABLES_OF(fmi3UInt16, UInt16)
+DS_NO_VARIABLES_OF(fmi3UInt32, UInt32)
+DS_NO_VARIABLES_OF(fmi3Int64, Int64)
+DS_NO_VARIABLES_OF(fmi3UInt64, UInt64)
+DS_NO_VARIABLES_OF(fmi3Boolean, Boolean)
+#undef DS_NO_VARIABLES_OF
+
+fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, size_t valueSizes[],
+                         fmi3Binary values[], size_t nValues) {
+    (void)valueSizes, (void)nValues;
+    return to_fmi3(api::no_variable_of_type(DS_FMI_CALL(instance, fmi3GetBinary), vr, nvr, values, "Binary"));
 }
 
 fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, const size_t valueSizes[],
                          const fmi3Binary values[], size_t nValues) {
-    (void)valueSizes, (void)values, (void)nValues;
-    return no_variable_of_type(instance, "fmi3SetBinary", kSet, vr, nvr, "Binary");
+    (void)valueSizes, (void)nValues;
+    return to_fmi3(api::no_variable_of_type(DS_FMI_CALL(instance, fmi3SetBinary), vr, nvr, values, "Binary"));
+}
+
+fmi3Status fmi3GetClock(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, fmi3Clock values[]) {
+    return to_fmi3(api::no_variable_of_type(DS_FMI_CALL(instance, fmi3GetClock), vr, nvr, values, "Clock"));
 }
 
 fmi3Status fmi3SetClock(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, const fmi3Clock values[]) {
-    (void)values;
-    return no_variable_of_type(instance, "fmi3SetClock", kSet, vr, nvr, "Clock");
+    return to_fmi3(api::no_variable_of_type(DS_FMI_CALL(instance, fmi3SetClock), vr, nvr, values, "Clock"));
 }
 
 // --- dependencies
@@ -393,77 +224,31 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference
 
 // --- FMU state
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState* FMUState) {
-    return call(instance, "fmi3GetFMUState", kGetState, [&](Instance& i) {
-        glue::trace(i, "fmi3GetFMUState()");
-        require(FMUState, "FMUState");
-        auto snap = i.get_state();
-        if (*FMUState) {
-            Instance::replace_state(*static_cast<Instance::Snapshot*>(*FMUState), std::move(snap));
-        } else {
-            *FMUState = snap.release();
-        }
-        return Status::OK;
-    });
+    return to_fmi3(api::get_fmu_state(DS_FMI_CALL(instance, fmi3GetFMUState), FMUState));
 }
 
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
-    return call(instance, "fmi3SetFMUState", kSetState, [&](Instance& i) {
-        glue::trace(i, "fmi3SetFMUState()");
-        require(FMUState, "FMUState");
-        i.set_state(*static_cast<const Instance::Snapshot*>(FMUState));
-        return Status::OK;
-    });
+    return to_fmi3(api::set_fmu_state(DS_FMI_CALL(instance, fmi3SetFMUState), FMUState));
 }
 
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState* FMUState) {
-    return call(instance, "fmi3FreeFMUState", kAny, [&](Instance& i) {
-        glue::trace(i, "fmi3FreeFMUState()");
-        if (!FMUState || !*FMUState) return Status::OK;
-        Instance::free_state(static_cast<Instance::Snapshot*>(*FMUState));
-        *FMUState = nullptr;
-        return Status::OK;
-    });
+    return to_fmi3(api::free_fmu_state(DS_FMI_CALL(instance, fmi3FreeFMUState), FMUState));
 }
 
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t* size) {
-    return call(instance, "fmi3SerializedFMUStateSize", kAny, [&](Instance& i) {
-        glue::trace(i, "fmi3SerializedFMUStateSize()");
-        require(FMUState, "FMUState");
-        require(size, "size");
-        *size = i.serialize(*static_cast<const Instance::Snapshot*>(FMUState)).size();
-        return Status::OK;
-    });
+    return to_fmi3(api::serialized_fmu_state_size(DS_FMI_CALL(instance, fmi3SerializedFMUStateSize), FMUState, size));
 }
 
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[],
                                  size_t size) {
-    return call(instance, "fmi3SerializeFMUState", kAny, [&](Instance& i) {
-        glue::trace(i, "fmi3SerializeFMUState(size=%zu)", size);
-        require(FMUState, "FMUState");
-        require(serializedState, "serializedState");
-        const auto bytes = i.serialize(*static_cast<const Instance::Snapshot*>(FMUState));
-        if (size < bytes.size())
-            throw FmuError("size = " + std::to_string(size) + " is smaller than the serialized state (" +
-                           std::to_string(bytes.size()) + " bytes, see fmi3SerializedFMUStateSize)");
-        std::memcpy(serializedState, bytes.data(), bytes.size());
-        return Status::OK;
-    });
+    return to_fmi3(
+        api::serialize_fmu_state(DS_FMI_CALL(instance, fmi3SerializeFMUState), FMUState, serializedState, size));
 }
 
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
                                    fmi3FMUState* FMUState) {
-    return call(instance, "fmi3DeserializeFMUState", kAny, [&](Instance& i) {
-        glue::trace(i, "fmi3DeserializeFMUState(size=%zu)", size);
-        require(serializedState, "serializedState");
-        require(FMUState, "FMUState");
-        auto snap = i.deserialize(serializedState, size);
-        if (*FMUState) {
-            Instance::replace_state(*static_cast<Instance::Snapshot*>(*FMUState), std::move(snap));
-        } else {
-            *FMUState = snap.release();
-        }
-        return Status::OK;
-    });
+    return to_fmi3(
+        api::deserialize_fmu_state(DS_FMI_CALL(instance, fmi3DeserializeFMUState), serializedState, size, FMUState));
 }
 
 // --- derivatives
@@ -606,28 +391,9 @@ fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance, const fmi3ValueRefere
 fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoint, fmi3Float64 communicationStepSize,
                       fmi3Boolean noSetFMUStatePriorToCurrentPoint, fmi3Boolean* eventHandlingNeeded,
                       fmi3Boolean* terminateSimulation, fmi3Boolean* earlyReturn, fmi3Float64* lastSuccessfulTime) {
-    const fmi3Status s = call(instance, "fmi3DoStep", kDoStep, [&](Instance& i) {
-        glue::trace(i, "fmi3DoStep(currentCommunicationPoint=%.17g, communicationStepSize=%.17g, "
-                       "noSetFMUStatePriorToCurrentPoint=%d)",
-                    currentCommunicationPoint, communicationStepSize, static_cast<int>(noSetFMUStatePriorToCurrentPoint));
-        require(eventHandlingNeeded, "eventHandlingNeeded");
-        require(terminateSimulation, "terminateSimulation");
-        require(earlyReturn, "earlyReturn");
-        require(lastSuccessfulTime, "lastSuccessfulTime");
-        i.do_step(currentCommunicationPoint, communicationStepSize);
-        return Status::OK;
-    });
-    // The out-arguments are set in every case (on an error: the time the FMU stayed at).
-    if (eventHandlingNeeded) *eventHandlingNeeded = fmi3False;
-    if (terminateSimulation) *terminateSimulation = fmi3False;
-    if (earlyReturn) *earlyReturn = fmi3False;
-    if (lastSuccessfulTime && instance) {
-        try {
-            *lastSuccessfulTime = as_instance(instance)->time();
-        } catch (...) {
-        }
-    }
-    return s;
+    const api::StepOutcome outcome{eventHandlingNeeded, terminateSimulation, earlyReturn, lastSuccessfulTime};
+    return to_fmi3(api::do_step(DS_FMI_CALL(instance, fmi3DoStep), currentCommunicationPoint, communicationStepSize,
+                                noSetFMUStatePriorToCurrentPoint, &outcome));
 }
 
 // --- Scheduled Execution: not provided
@@ -635,7 +401,7 @@ fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference 
                                       fmi3Float64 activationTime) {
     (void)clockReference, (void)activationTime;
     return unsupported(instance, "fmi3ActivateModelPartition",
-                       "this FMU is Co-Simulation only (no Scheduled Execution interface)");
+                       kNoScheduledExecution);
 }
 
 }  // extern "C"
