@@ -19,8 +19,10 @@ run on Dask (a ``LocalCluster`` by default, ``scheduler=`` for a cluster) or, wi
 this process.
 
 Uncertainty: the covariance ``s²·(JᵀJ)⁻¹`` of the scaled parameters at the optimum, with ``s²`` the
-reduced misfit when it exceeds 1. A parameter whose relative standard deviation exceeds
-``identified_below`` (10 %) is reported as not identified: the record does not constrain it (a
+reduced misfit when it exceeds 1, widened to the range of every evaluated candidate whose misfit lies
+within the 68 % threshold of the best (the features of a chaotic record make the misfit rough, where
+a local slope alone would be over-confident). A parameter whose relative standard deviation exceeds
+``identified_below`` (5 %) is reported as not identified: the record does not constrain it (a
 start-up with plateaus cannot fix the static friction coefficient, which only a stick-slip phase
 at low speed exposes).
 """
@@ -46,9 +48,12 @@ from .replay import _names, drive_setup, replay, resolve_window, simulate_driven
 
 OBJECTIVES = ("features", "trace")
 METHODS = ("least_squares", "global")
-IDENTIFIED_BELOW = 0.1  # relative standard deviation above which a parameter is "not identified"
-FD_STEP = 0.02  # relative forward-difference step of the Jacobian
+IDENTIFIED_BELOW = 0.05  # relative standard deviation above which a parameter is "not identified"
+# (a 2-sigma interval wider than ±10 % does not calibrate a friction factor)
+FD_STEP = 0.05  # relative forward-difference step of the Jacobian: wide enough to step over the fine-scale
+# roughness that chaotic features add to the misfit, so the slopes (and the uncertainty) are those of the trend
 PENALTY = 1e3  # scaled residual of a candidate that failed to run (out of range, NaN feature)
+PROFILE_SPAN = 0.2  # the misfit profiles run over ±20 % of each fitted value
 DEFAULT_SPAN = 4.0  # default bounds: initial/4 .. initial*4, inside the table's range
 
 
@@ -206,12 +211,12 @@ def build_problem(case: Case, data: RigData, drive: Sequence[str], target: Seque
                 if name == "bit.speed" and seg.kind == "startup":
                     continue  # a 1 Hz memory channel says little about a start-up peak
                 values = feat.segment_features(seg.kind, c.time, c.values, name)
+                cycle = values.get("amplitude", 0.0) >= feat.LIMIT_CYCLE * abs(values.get("mean", 0.0))
                 for what, v in values.items():
+                    if what in ("amplitude", "period") and not cycle:
+                        continue  # steady or a fading transient: only its mean is well posed
                     if what == "period" and not math.isfinite(v):
                         continue  # no measured cycle: nothing to match
-                    if what == "period" and values.get("amplitude", 0.0) < 3.0 * max(
-                            math.sqrt(feat.noise_variance(c.values)) / math.sqrt(c.samples), 0.01 * abs(values["mean"])):
-                        continue  # a "period" of noise on a steady plateau
                     keys.append((name, seg.label, what))
                     measured.append(v)
                     scale.append(feat.feature_scale(what, v, c.time, c.values, rel_floor, cycle_floor))
@@ -306,6 +311,7 @@ class CalibrationResult:
     history: List[Tuple[Dict[str, float], float]] = field(default_factory=list)
     profiles: Dict[str, Tuple[List[float], List[float]]] = field(default_factory=dict)
     data: Optional[RigData] = None
+    interval: Dict[str, List[float]] = field(default_factory=dict)  # range of the points within the 68 % misfit threshold
 
     def relative_sigma(self, name: str) -> float:
         return self.sigma[name] / abs(self.values[name]) if self.values[name] != 0 else math.inf
@@ -335,6 +341,7 @@ class CalibrationResult:
             "fitted": {p.name: {"value": self.values[p.name], "initial": p.initial, "lower": p.lower,
                                 "upper": p.upper, "sigma": self.sigma[p.name],
                                 "relative_sigma": self.relative_sigma(p.name), "identified": self.identified(p.name),
+                                "interval_68": self.interval.get(p.name),
                                 "unit": variable(p.name).unit} for p in self.parameters},
             "not_identified": self.not_identified,
             "identified_below": self.identified_below,
@@ -386,7 +393,7 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
               method: str = "least_squares", bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
               initial: Optional[Mapping[str, float]] = None, segments: Optional[Sequence[feat.Segment]] = None,
               rel_floor: float = 0.002, cycle_floor: float = 0.02, max_evaluations: int = 200, identified_below: float = IDENTIFIED_BELOW,
-              profile_points: int = 0, serial: bool = False, client=None, scheduler: Optional[str] = None,
+              profile_points: int = 5, serial: bool = False, client=None, scheduler: Optional[str] = None,
               workers: int = 2, progress: Union[bool, Callable[[int, float], None]] = False,
               seed: int = 0) -> CalibrationResult:
     """Fit the parameters ``fit`` of ``case`` to the measured ``target`` channels of ``data``.
@@ -396,7 +403,12 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
     module docstring; ``bounds``/``initial`` per parameter (default: the case's value, a factor 4 either
     side); ``rel_floor`` and ``cycle_floor`` the smallest relative scales of the residuals of levels and
     peaks (0.2 %) and of limit-cycle features (2 %, :func:`.features.feature_scale`); ``profile_points`` > 0
-    also evaluates the misfit on that many points along each parameter (±10 %, for the figure).
+    evaluates the misfit on that many points along each parameter (±20 %, the others at their fit: the
+    misfit figure, and points for the confidence set below).
+
+    Uncertainty: ``sigma`` is the larger of the Jacobian's ``s²·(JᵀJ)⁻¹`` and the half-range of every
+    evaluated point within the 68 % misfit threshold (``interval``), so a flat or rough direction is
+    not reported as precise.
     """
     start = _time.perf_counter()
     if not isinstance(case, Case):
@@ -482,7 +494,7 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
         if profile_points and profile_points > 1:
             pts, where = [], []
             for i, n in enumerate(names):
-                a, b = max(u[i] * 0.9, lower[i]), min(u[i] * 1.1, upper[i])
+                a, b = max(u[i] * (1.0 - PROFILE_SPAN), lower[i]), min(u[i] * (1.0 + PROFILE_SPAN), upper[i])
                 for x in np.linspace(a, b, int(profile_points)):
                     p = u.copy()
                     p[i] = x
@@ -493,19 +505,48 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
                 profiles.setdefault(n, ([], []))
                 profiles[n][0].append(x)
                 profiles[n][1].append(c)
+        # On a rough misfit the search may have passed a better point than where it stopped: take the best.
+        best = min(cache, key=lambda k: float(np.sum(cache[k] ** 2)))
+        if float(np.sum(cache[best] ** 2)) < cost * (1.0 - 1e-9):
+            u = np.array(best)
+            J = jac(u)
+            r = fun(u)
+            cost = float(np.sum(r ** 2))
+            cov_u = _covariance(J, cost, len(r))
+            sd_u = np.sqrt(np.maximum(np.diag(cov_u), 0.0))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                corr = np.where(np.isfinite(cov_u / np.outer(sd_u, sd_u)), cov_u / np.outer(sd_u, sd_u), np.nan)
+            message += "; the best point evaluated is taken (better than where the search stopped)"
+        sd_set, interval = _confidence_set(cache, u, cost, len(r))
+        sd_u = np.maximum(sd_u, sd_set)
         labels = [f"{ch} | {lab} | {what}" for ch, lab, what in problem.keys]
         fitted_sim = problem.measured + r * problem.scale
         evaluations = ev.evaluations
         history = list(ev.history)
     values = values_of(u)
     sigma = {n: float(sd_u[i] * abs(x0[i])) for i, n in enumerate(names)}
+    bounds_seen = {n: sorted((float(interval[i][0] * x0[i]), float(interval[i][1] * x0[i]))) for i, n in enumerate(names)}
     return CalibrationResult(
         parameters=params, values=values, sigma=sigma, correlation=corr, cost=cost, initial_cost=initial_cost,
         residuals=dict(zip(labels, map(float, r))), features_measured=dict(zip(labels, map(float, problem.measured))),
         features_fitted=dict(zip(labels, map(float, fitted_sim))), evaluations=evaluations,
         wall_time=_time.perf_counter() - start, method=method, objective=objective, window=win, drive=drive,
         target=target, message=message, case=case, identified_below=identified_below, history=history,
-        profiles=profiles, data=data)
+        profiles=profiles, data=data, interval=bounds_seen)
+
+
+def _confidence_set(cache: Mapping[Tuple[float, ...], np.ndarray], u: np.ndarray, cost: float, m: int):
+    """Half-width and range, per scaled parameter, of every evaluated point whose misfit is within the
+    68 % threshold ``cost + s²·χ²₀.₆₈(n)`` of the best: an uncertainty that also sees a rough or
+    multi-modal misfit, where the local Jacobian alone would be too confident."""
+    from scipy.stats import chi2
+
+    n = u.size
+    s2 = max(1.0, cost / max(m - n, 1))
+    threshold = cost + s2 * float(chi2.ppf(0.6827, n))
+    near = np.array([k for k, r in cache.items() if float(np.sum(r ** 2)) <= threshold] or [tuple(u)])
+    lo, hi = near.min(axis=0), near.max(axis=0)
+    return 0.5 * (hi - lo), list(zip(lo, hi))
 
 
 def _covariance(J: np.ndarray, cost: float, m: int) -> np.ndarray:

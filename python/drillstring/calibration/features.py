@@ -9,7 +9,10 @@ deterministic parts
     rotation plateaus (mean torque at a constant top-drive speed: fixes the dynamic friction and the
     viscous damping, together over several speeds).
 phase-free limit-cycle features
-    over a stretch at constant drive speed: the mean torque, the oscillation amplitude
+    over a stretch at constant drive speed: the mean torque and, where the oscillation is a limit
+    cycle (an amplitude of at least ``LIMIT_CYCLE`` = 5 % of the mean; a smaller one is taken for a
+    fading transient, whose size depends on the history of the record more than on the parameters),
+    the oscillation amplitude
     ``sqrt(2·(var − noise var))`` (the amplitude of a sinusoid of that variance, with the white
     measurement noise taken out), the period (the first maximum of the autocorrelation after its first
     zero), and, if a downhole speed channel is there, the stuck fraction (samples with ``|ω| < 0.1
@@ -32,6 +35,7 @@ SETTLE = 0.3  # fraction of a plateau left out at its start (transient after a s
 PEAK_SMOOTHING = 1.0  # s: running mean before taking a start-up peak (noise would bias a plain max)
 START_SPEED = 0.05  # rad/s: the drive counts as started above this
 BREAKAWAY_DROP = 0.03  # a start-up peak is a maximum the torque then falls 3 % below
+LIMIT_CYCLE = 0.05  # an oscillation of at least 5 % of the mean level is a limit cycle, below a fading transient
 
 
 @dataclass(frozen=True)
@@ -200,6 +204,9 @@ def feature_scale(name: str, value: float, t: np.ndarray, x: np.ndarray, rel_flo
         return max(cycle_floor, 1.0 / n)
     if name == "amplitude":
         return max(cycle_floor * max(abs(value), float(np.std(x))), noise / np.sqrt(n), 1e-12)
+    if name == "peak":  # the smoothed maximum carries the noise of one smoothing window
+        per_window = max(PEAK_SMOOTHING / max(float(np.median(np.diff(t))), 1e-12), 1.0)
+        return max(rel_floor * max(abs(value), 1e-12), noise / np.sqrt(per_window))
     stat = noise / np.sqrt(n)
     part_cycle = 0.0
     if name == "mean":

@@ -74,7 +74,7 @@ def to_si(values: np.ndarray, unit: str, target: Optional[str] = None) -> Tuple[
     reg = registry()
     values = np.asarray(values, dtype=float)
     goal = None if target is None else _as_quantity(parse_unit(target))
-    source = _source_quantity(unit, goal)
+    source = _source_quantity(unit, goal, target)
     # A scaled unit such as "1000 lbf" is a magnitude times a unit; offset units (degC) have magnitude 1.
     q = reg.Quantity(values * source.magnitude if source.magnitude != 1.0 else values, source.units)
     if goal is None:
@@ -83,7 +83,7 @@ def to_si(values: np.ndarray, unit: str, target: Optional[str] = None) -> Tuple[
     return np.asarray(q.to(goal.units).magnitude, dtype=float) / goal.magnitude, target
 
 
-def _source_quantity(unit: str, goal):
+def _source_quantity(unit: str, goal, target: Optional[str]):
     first_error = None
     for spelling in _case_variants(unit):
         try:
@@ -94,7 +94,7 @@ def _source_quantity(unit: str, goal):
         if goal is None or q.dimensionality == goal.dimensionality:
             return q
         first_error = first_error or ValueError(
-            f"unit {unit!r} ({q.dimensionality}) cannot be converted to {goal.units:~} ({goal.dimensionality})")
+            f"unit {unit!r} ({q.dimensionality}) cannot be converted to {target} ({goal.dimensionality})")
     raise first_error
 
 
