@@ -38,7 +38,9 @@ def test_downsampling_averages_over_each_interval_so_a_fast_sine_does_not_alias(
     out = rig(c).resample(2.0, "linear", start=2.1, end=18.1)
     np.testing.assert_allclose(out["x"], 3.0, atol=2e-2)
     picked = rig(c).resample(2.0, "linear", start=2.1, end=18.1, anti_alias=False)
-    np.testing.assert_allclose(picked["x"], 3.0 + np.sin(2 * np.pi * 0.1))  # the sine aliased onto a false offset
+    # a plain pick of every 2nd second lands on the same phase each time: the sine aliases onto a false offset
+    # (halfway between the samples at 2.0 s and 2.2 s of the linear interpolant)
+    np.testing.assert_allclose(picked["x"], 3.0 + 0.5 * np.sin(2 * np.pi * 0.2))
 
 
 def test_window_mean_of_a_linear_signal_is_exact():
