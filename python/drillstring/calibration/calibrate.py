@@ -53,6 +53,7 @@ IDENTIFIED_BELOW = 0.05  # relative standard deviation above which a parameter i
 FD_STEP = 0.05  # relative forward-difference step of the Jacobian: wide enough to step over the fine-scale
 # roughness that chaotic features add to the misfit, so the slopes (and the uncertainty) are those of the trend
 PENALTY = 1e3  # scaled residual of a candidate that failed to run (out of range, NaN feature)
+SCATTER_STEP = 0.01  # relative offset of the replicas that measure the model's own feature scatter
 PROFILE_SPAN = 0.2  # the misfit profiles run over ±20 % of each fitted value
 DEFAULT_SPAN = 4.0  # default bounds: initial/4 .. initial*4, inside the table's range
 
@@ -393,7 +394,7 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
               method: str = "least_squares", bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
               initial: Optional[Mapping[str, float]] = None, segments: Optional[Sequence[feat.Segment]] = None,
               rel_floor: float = 0.002, cycle_floor: float = 0.02, max_evaluations: int = 200, identified_below: float = IDENTIFIED_BELOW,
-              profile_points: int = 5, serial: bool = False, client=None, scheduler: Optional[str] = None,
+              profile_points: int = 5, scatter_replicas: int = 6, serial: bool = False, client=None, scheduler: Optional[str] = None,
               workers: int = 2, progress: Union[bool, Callable[[int, float], None]] = False,
               seed: int = 0) -> CalibrationResult:
     """Fit the parameters ``fit`` of ``case`` to the measured ``target`` channels of ``data``.
@@ -405,6 +406,9 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
     peaks (0.2 %) and of limit-cycle features (2 %, :func:`.features.feature_scale`); ``profile_points`` > 0
     evaluates the misfit on that many points along each parameter (±20 %, the others at their fit: the
     misfit figure, and points for the confidence set below).
+
+    ``scatter_replicas`` runs of the start point offset by ±1 % measure how much each feature scatters
+    from one chaotic realisation to the next; that spread is added (in quadrature) to its scale.
 
     Uncertainty: ``sigma`` is the larger of the Jacobian's ``s²·(JᵀJ)⁻¹`` and the half-range of every
     evaluated point within the 68 % misfit threshold (``interval``), so a flat or rough direction is
@@ -460,6 +464,16 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
             return np.column_stack([(r[i + 1] - r[0]) / h[i] for i in range(u.size)])
 
         u_start = np.ones(len(names))
+        if scatter_replicas and problem.objective == "features":
+            # The model's own scatter of each feature: replicas within ±SCATTER_STEP of the start differ
+            # in the chaotic realisation of the stick-slip more than in the physics. Their spread is
+            # added to the scales, so features that jump between neighbours weigh what they deserve.
+            rng = np.random.default_rng(seed)
+            reps = [np.clip(u_start * (1.0 + SCATTER_STEP * rng.choice([-1.0, 1.0], len(names))), lower, upper)
+                    for _ in range(int(scatter_replicas))]
+            sims = np.array(ev.run([values_of(p) for p in reps]))
+            spread = np.nanstd(np.where(np.isfinite(sims), sims, np.nan), axis=0)
+            problem.scale = np.sqrt(problem.scale ** 2 + np.nan_to_num(spread) ** 2)
         initial_cost = float(np.sum(fun(u_start) ** 2))
         message = ""
         if method == "global":

@@ -1,0 +1,111 @@
+"""Calibration on synthetic records: what a record can and cannot tell about the friction coefficients.
+
+Start-up and steady plateaus fix the dynamic coefficient μ_d (the plateau torque is μ_d times the side
+force) but carry almost nothing on the static μ_s; the calibrator must say so rather than report the
+value it stopped at.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+import drillstring as ds
+from rig_records import DAMPING, MU_D, MU_S, record
+
+TRUE = {MU_S: 0.45, MU_D: 0.225}
+
+
+def test_plateaus_fix_mu_d_within_3_percent_and_leave_mu_s_not_identified():
+    case, rig = record("plateaus")
+    res = ds.calibrate(case, rig, fit=[MU_S, MU_D], window=(0.0, 110.0), initial={MU_S: 0.38, MU_D: 0.27}, serial=True)
+    assert res.values[MU_D] == pytest.approx(TRUE[MU_D], rel=0.03)
+    assert res.identified(MU_D) and res.relative_sigma(MU_D) < 0.01
+    assert not res.identified(MU_S) and res.not_identified == [MU_S]
+    assert res.relative_sigma(MU_S) > 10 * res.relative_sigma(MU_D)
+    assert res.cost < 1e-2 * res.initial_cost
+
+
+def test_plateaus_without_the_start_up_say_nothing_on_mu_s():
+    case, rig = record("plateaus")
+    res = ds.calibrate(case, rig, fit=[MU_S, MU_D], window=(30.0, 110.0), initial={MU_S: 0.38, MU_D: 0.27},
+                       serial=True, profile_points=0)
+    assert res.values[MU_D] == pytest.approx(TRUE[MU_D], rel=0.03)
+    assert not res.identified(MU_S) and res.relative_sigma(MU_S) > 0.2
+
+
+def test_stick_slip_record_fits_mu_d_and_reports_an_honest_mu_s_uncertainty():
+    # Under the present transition-speed law the stick-slip features at 40 RPM scatter like a chaotic
+    # system's: the misfit is rough in μ_s. The calibrator must not claim more than the record holds:
+    # the reported 2-sigma range of μ_s covers the truth.
+    case, rig = record("stick_slip")
+    res = ds.calibrate(case, rig, fit=[MU_S, MU_D], window=(0.0, 300.0), target=["topdrive.torque", "bit.speed"],
+                       initial={MU_S: 0.40, MU_D: 0.25}, serial=True)
+    assert res.values[MU_D] == pytest.approx(TRUE[MU_D], rel=0.03)
+    assert abs(res.values[MU_S] - TRUE[MU_S]) <= 2.0 * res.sigma[MU_S]
+    assert any("stuck_fraction" in k for k in res.residuals)  # the downhole channel is used
+
+
+def test_outputs_json_and_a_fitted_case_that_runs(tmp_path):
+    case, rig = record("plateaus")
+    res = ds.calibrate(case, rig, fit=[MU_D], window=(30.0, 110.0), initial={MU_D: 0.25}, serial=True,
+                       profile_points=3)
+    files = res.write(tmp_path)
+    assert {"json", "case", "fit", "misfit"} <= set(files)
+    doc = json.loads((tmp_path / "calibration.json").read_text())
+    entry = doc["fitted"][MU_D]
+    assert entry["value"] == pytest.approx(res.values[MU_D]) and entry["unit"] == "1" and entry["identified"]
+    assert doc["evaluations"] == res.evaluations == len(doc["history"]) and doc["misfit"]["cost"] >= 0.0
+    fitted = ds.load_case(tmp_path / "fitted_case.toml")
+    assert fitted.parameters[MU_D] == pytest.approx(res.values[MU_D], rel=1e-12)
+    assert fitted.parameters[MU_S] == case.parameters[MU_S]  # not fitted, kept
+    assert np.isfinite(fitted.run().summary()["surface_torque_mean"])
+
+
+def test_any_real_parameter_can_be_fitted_by_name():
+    case, rig = record("plateaus")
+    res = ds.calibrate(case, rig, fit=DAMPING, window=(30.0, 110.0), initial={DAMPING: 0.2}, serial=True,
+                       profile_points=0, max_evaluations=30)
+    assert res.values[DAMPING] == pytest.approx(0.1, rel=0.2)
+
+
+def test_trace_objective_on_a_start_up_and_its_first_plateau():
+    # point by point is well posed here: no stick-slip, so no phase to lose (the first 12 s alone would
+    # not do: the string is still stuck there and only the static friction acts)
+    case, rig = record("plateaus")
+    res = ds.calibrate(case, rig, fit=MU_D, window=(0.0, 40.0), objective="trace", initial={MU_D: 0.26},
+                       serial=True, profile_points=0, max_evaluations=30)
+    assert res.values[MU_D] == pytest.approx(TRUE[MU_D], rel=0.03)
+    assert all(" | trace | " in k for k in res.residuals)
+
+
+def test_candidates_run_on_a_dask_local_cluster():
+    pytest.importorskip("dask.distributed")
+    case, rig = record("plateaus")
+    kw = dict(fit=MU_D, window=(30.0, 110.0), initial={MU_D: 0.25}, profile_points=0, max_evaluations=12)
+    serial = ds.calibrate(case, rig, serial=True, **kw)
+    parallel = ds.calibrate(case, rig, workers=2, **kw)
+    assert parallel.values[MU_D] == serial.values[MU_D] and parallel.evaluations == serial.evaluations
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"fit": "bit.model"}, r"fit: bit.model is an integer switch"),
+    ({"fit": "topdrive.torque"}, r"'topdrive.torque' is an output, not a parameter"),
+    ({"fit": "side_friction.dynamic_coefficent"}, r"unknown parameter .*did you mean"),
+    ({"fit": MU_D, "bounds": {MU_D: (0.3, 0.1)}}, r"bounds: side_friction.dynamic_coefficient needs lower < upper"),
+    ({"fit": MU_D, "bounds": {MU_D: (-1.0, 0.5)}}, r"leaves its allowed range"),
+    ({"fit": MU_D, "initial": {MU_D: 0.0}}, r"give a non-zero start value"),
+    ({"fit": MU_D, "objective": "phase"}, r"objective: must be one of features, trace"),
+    ({"fit": MU_D, "method": "newton"}, r"method: must be one of least_squares, global"),
+    ({"fit": MU_D, "target": "bit.torque"}, r"target: the data has no channel 'bit.torque'"),
+    ({"fit": MU_D, "window": (0.0, 5.0)}, r"no start-up and no constant-speed plateau|start-up"),
+])
+def test_bad_calibration_arguments_are_named(kwargs, message):
+    case, rig = record("plateaus")
+    kwargs = {"serial": True, **kwargs}
+    if "window" in kwargs and kwargs["window"] == (0.0, 5.0):
+        with pytest.raises(ValueError, match=message):
+            ds.calibrate(case, rig.window(2.0, 110.0), **kwargs)  # the record starts mid start-up
+        return
+    with pytest.raises(ValueError, match=message):
+        ds.calibrate(case, rig, **kwargs)
