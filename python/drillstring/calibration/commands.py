@@ -191,8 +191,8 @@ def run_calibrate(args) -> int:
     if not args.quiet:
         for p in res.parameters:
             tag = "" if res.identified(p.name) else "  NOT IDENTIFIED by this record"
-            unit = variable(p.name).unit
-            print(f"{p.name} = {res.values[p.name]:.6g} ± {res.sigma[p.name]:.3g} {unit} (start {p.initial:.6g}){tag}")
+            unit = "" if variable(p.name).unit in ("1", "") else " " + variable(p.name).unit
+            print(f"{p.name} = {res.values[p.name]:.6g} ± {res.sigma[p.name]:.3g}{unit} (start {p.initial:.6g}){tag}")
         print(f"misfit {res.cost:.6g} (start {res.initial_cost:.6g}), {res.evaluations} simulations, "
               f"{res.wall_time:.1f} s")
         print("wrote " + ", ".join(files.values()))
