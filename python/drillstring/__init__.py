@@ -15,7 +15,7 @@ from . import _core  # noqa: F401  (the compiled extension; imported first so fa
 from . import metrics
 from . import controllers, cosim, reflectivity  # top-drive controllers, co-simulation (docs/controllers.md)
 from . import analysis  # frequency-domain analysis and linear stability (docs/analysis.md)
-from . import calibration, data  # rig data in, replay and calibration (docs/estimation.md)
+from . import calibration, data, estimation  # rig data in, replay, calibration, online estimation (docs/estimation.md)
 from .calibration import calibrate, replay
 from .case import Case, CaseError, load_case
 from .geometry import Section, natural_frequencies, sections_of
@@ -35,6 +35,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree wi
 __all__ = [
     "Case", "CaseError", "Profiles", "Result", "Section", "Simulator", "UnknownNameError", "Variable",
     "controllers", "cosim", "reflectivity",
-    "analysis", "calibrate", "calibration", "data", "replay", "defaults", "input_names", "load_case", "metrics", "natural_frequencies", "output_names",
+    "calibrate", "calibration", "data", "estimation", "replay",
+    "analysis", "defaults", "input_names", "load_case", "metrics", "natural_frequencies", "output_names",
     "parameter_names", "sections_of", "simulate", "units", "variable", "variables",
 ]
