@@ -25,7 +25,7 @@ which is right for white noise on a signal that is smooth at the sampling rate.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 

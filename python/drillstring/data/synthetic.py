@@ -15,9 +15,9 @@ Values are SI; the CSV written by :meth:`RigData.to_csv` or :func:`write_rig_csv
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Optional, Sequence, Tuple, Union
+from typing import Dict, Optional, Tuple, Union
 
 import numpy as np
 
