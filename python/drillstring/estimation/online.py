@@ -104,6 +104,7 @@ class OnlineEstimator:
         self._base = params
         self._members = [self._build(row) for row in self._log]
         self._speed: Optional[float] = None
+        self._last = -math.inf  # the stamp of the last update (less the delay)
         self._window = _Window()
         self._window_start: Optional[float] = None
         self.history: List[Estimate] = [self._estimate(0.0)]
@@ -144,9 +145,9 @@ class OnlineEstimator:
         t = float(t) - self.delay
         if not math.isfinite(t):
             raise ValueError(f"t: must be finite, got {t!r}")
-        now = self._members[0].time
-        if t < now - 1e-9:
-            raise ValueError(f"t: {t + self.delay:g} s is before the last update ({now + self.delay:g} s)")
+        if t < self._last - 1e-9:
+            raise ValueError(f"t: {t + self.delay:g} s is before the last update ({self._last + self.delay:g} s)")
+        self._last = t
         unknown = set(measurements) - {SPEED, TORQUE}
         if unknown:
             raise ValueError(f"measurements: only {SPEED} and {TORQUE} are used, got {sorted(unknown)}")
