@@ -170,6 +170,25 @@ class OnlineEstimator:
         last = self.history[-1]
         return {n: (last.mean[n], last.sigma[n]) for n in self.names}
 
+    # --- as a co-simulation component ------------------------------------------------------------
+    COSIM_INPUTS = ("measured.speed", "measured.torque")
+
+    def step(self, t: float, measurements: Mapping[str, float]) -> float:
+        """The controller protocol of :mod:`drillstring.cosim` (``System.add_controller``): takes
+        ``measured.speed`` and ``measured.torque`` (connect them from the string's ``topdrive.speed`` and
+        ``topdrive.torque``) and returns the estimate of the first estimated parameter, e.g.::
+
+            sys.add_controller("est", estimator, inputs=OnlineEstimator.COSIM_INPUTS, output="estimate")
+            sys.connect("string.topdrive.speed", "est.measured.speed")
+            sys.connect("string.topdrive.torque", "est.measured.torque")
+        """
+        values = {}
+        if "measured.speed" in measurements:
+            values[SPEED] = measurements["measured.speed"]
+        if "measured.torque" in measurements:
+            values[TORQUE] = measurements["measured.torque"]
+        return self.update(t, values)[self.names[0]][0]
+
     def _assimilate(self, t: float) -> None:
         w = self._window
         dt = t - self._window_start
