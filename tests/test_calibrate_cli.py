@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from drillstring.calibration.commands import add_calibrate_parser, add_replay_parser
+from drillstring.cli.calibration import add_calibrate_parser, add_replay_parser
 from rig_records import EXAMPLE
 
 MAP = "SRPM=topdrive.speed,STOR=topdrive.torque,HKLD=hook.load,DRPM=bit.speed"

@@ -14,12 +14,12 @@ import os
 import sys
 from typing import List, Optional
 
-from . import cosim, fmu, simulate, variables
+from . import calibration, cosim, fmu, simulate, variables
 from . import map as map_command  # `map` would hide the builtin in this module
 from .errors import EXIT_USAGE, UserError
 
-# The command groups: simulate, variables, fmu (export), cosim, map.
-COMMANDS = (simulate, variables, fmu, cosim, map_command)
+# The command groups: simulate, variables, fmu (export), cosim, map, replay and calibrate.
+COMMANDS = (simulate, variables, fmu, cosim, map_command, calibration)
 
 DESCRIPTION = """\
 Drill-string torsional dynamics: an exact wave solver (C++) for stick-slip studies.

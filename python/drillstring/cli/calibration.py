@@ -1,8 +1,7 @@
-"""The ``drillstring replay`` and ``drillstring calibrate`` commands.
+"""``drillstring replay`` and ``drillstring calibrate``: rig records against the model (docs/estimation.md).
 
-The CLI adds them with ``add_replay_parser(subparsers)`` and ``add_calibrate_parser(subparsers)``; each
-sets ``func(args) -> int``. Errors the user can fix print one line ``drillstring: error: ...`` and
-return 2.
+``add_parser(subparsers)`` adds both commands; each sets ``func(args) -> int``. Errors the user can fix
+print one line ``drillstring: error: ...`` and return 2.
 """
 
 from __future__ import annotations
@@ -12,11 +11,7 @@ import sys
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
-EXIT_USAGE = 2
-
-
-class UserError(Exception):
-    """Reported as one line and exit code 2."""
+from .errors import EXIT_USAGE, UserError
 
 
 def _fail(message: str) -> int:
@@ -95,6 +90,11 @@ def _guard(run, args) -> int:
         return _fail(f"{getattr(e, 'filename', '') or ''}: {e.strerror or e}")
 
 
+def add_parser(subparsers) -> None:
+    add_replay_parser(subparsers)
+    add_calibrate_parser(subparsers)
+
+
 # --- replay ---------------------------------------------------------------------------------------
 def add_replay_parser(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
@@ -112,7 +112,7 @@ def add_replay_parser(subparsers) -> argparse.ArgumentParser:
 
 
 def run_replay(args) -> int:
-    from .replay import replay
+    from ..calibration.replay import replay
 
     case, data = _load(args)
     rep = replay(case, data, drive=args.drive, compare=args.compare, window=_window(args.window))
@@ -177,7 +177,7 @@ def _fit_option(text: str) -> Tuple[List[str], Dict[str, Tuple[float, float]]]:
 
 def run_calibrate(args) -> int:
     from ..table import variable
-    from .calibrate import calibrate
+    from ..calibration.calibrate import calibrate
 
     names, bounds = _fit_option(args.fit)
     if args.max_evaluations < 1:
