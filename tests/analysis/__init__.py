@@ -1,0 +1,1 @@
+"""Frequency-domain and stability analysis, reduced models, sweeps and stability maps."""

@@ -1,0 +1,1 @@
+"""The Python API: names, errors, results, the step-wise Simulator, metrics."""

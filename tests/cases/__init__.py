@@ -1,0 +1,1 @@
+"""TOML case files: loading, validation, round trip, per-section properties (Python and FMU readers)."""

@@ -1,0 +1,1 @@
+"""The drillstring command line."""

@@ -1,0 +1,1 @@
+"""The physics of the core through the Python API, against exact answers and an independent NumPy implementation."""

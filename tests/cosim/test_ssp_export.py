@@ -1,0 +1,70 @@
+"""SSP export (SSD 1.0 + SSV + FMI 2 FMUs) run by fmpy's SSP master, against our Jacobi master."""
+
+from __future__ import annotations
+
+import zipfile
+
+import numpy as np
+import pytest
+
+import drillstring as ds
+import drillstring.fmu as dfmu
+from drillstring import controllers as C
+from drillstring import cosim, ssp
+
+P = {"topdrive.mode": 0, "pipe.length": 1000.0, "bha.length": 0.0, "solver.cell_length": 25.0,
+     "bit.inertia": 100.0, "well.inclination": 0.3, "side_friction.transition_speed": 0.05}
+
+
+def test_fmpy_ssp_master_equals_our_jacobi_master(tmp_path):
+    h = 2 * ds.Simulator(P).dt
+    ctrl = C.SoftTorque.for_string(P, sample_period=h)
+    path = ssp.export_ssp(tmp_path / "system.ssp", P, ctrl)
+    with zipfile.ZipFile(path) as z:
+        assert set(z.namelist()) == {"SystemStructure.ssd", "resources/parameters.ssv",
+                                     "resources/DrillString.fmu", "resources/TopDriveController.fmu"}
+        assert 'name="ctrl.controller.tuning_frequency"' in z.read("resources/parameters.ssv").decode()
+    res = ssp.simulate(path, stop_time=5.0, step=h, setpoint=([0.0, 2.0], [0.0, 6.0]))  # schema-validated SSD
+    s = cosim.System()
+    s.add_fmu("string", dfmu.packaged_fmu(2), P)
+    s.add_fmu("ctrl", dfmu.packaged_fmu(2, "TopDriveController"), ctrl.fmu_start_values())
+    s.connect_topdrive("string", "ctrl")
+    s.set_input("ctrl.setpoint.speed", ([h, 2.0 + h], [0.0, 6.0]))  # the SSP's system input lags a step too
+    jac = s.simulate(5.0, h, algorithm="jacobi", record=["string.bit.speed", "string.topdrive.torque"])
+    n = min(len(res["time"]), len(jac.time) - 1)
+    assert n > 300
+    assert np.allclose(res["time"][:n], jac.time[1:n + 1], rtol=0, atol=1e-12)
+    for name in ("string.bit.speed", "string.topdrive.torque"):
+        assert np.allclose(res[name][:n], jac[name][1:n + 1], rtol=1e-11, atol=1e-9)
+    assert np.ptp(res["string.bit.speed"]) > 3.0
+
+
+def test_export_ssp_refuses_a_string_not_driven_by_motor_torque(tmp_path):
+    with pytest.raises(ValueError, match="topdrive.mode: .* must be 0"):
+        ssp.export_ssp(tmp_path / "x.ssp", {"topdrive.mode": 1}, C.StiffPI.for_string())
+    with pytest.raises(ValueError, match="controller: must be a drillstring.controllers controller"):
+        ssp.export_ssp(tmp_path / "x.ssp", {}, lambda t, m: 0.0)
+
+
+def test_fmpy_container_fmu_equals_our_jacobi_master(tmp_path):
+    from fmpy import simulate_fmu
+    from fmpy.validation import validate_fmu
+
+    from drillstring import cosim_container
+
+    h = 2 * ds.Simulator(P).dt
+    ctrl = C.SoftTorque.for_string(P, sample_period=h)
+    path = cosim_container.export_container(tmp_path / "Loop.fmu", P, ctrl, step=h)
+    assert validate_fmu(str(path)) == []
+    sp = np.array([(0.0, 0.0), (2.0, 6.0), (10.0, 6.0)], dtype=[("time", float), ("setpoint.speed", float)])
+    res = simulate_fmu(str(path), stop_time=5.0, output_interval=h, input=sp)
+    s = cosim.System()
+    s.add_fmu("string", dfmu.packaged_fmu(3), P)
+    s.add_fmu("ctrl", dfmu.packaged_fmu(3, "TopDriveController"), ctrl.fmu_start_values())
+    s.connect_topdrive("string", "ctrl")
+    s.set_input("ctrl.setpoint.speed", ([0.0, 2.0], [0.0, 6.0]))
+    jac = s.simulate(5.0, h, algorithm="jacobi", record=["string.bit.speed", "ctrl.motor_torque"])
+    n = min(len(res), len(jac.time))
+    assert n > 300
+    assert np.allclose(res["bit.speed"][:n], jac["string.bit.speed"][:n], rtol=1e-11, atol=1e-9)
+    assert np.ptp(res["bit.speed"]) > 3.0

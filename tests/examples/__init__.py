@@ -1,0 +1,1 @@
+"""The example cases and scripts of examples/ do what they claim."""

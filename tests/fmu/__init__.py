@@ -1,0 +1,1 @@
+"""The FMUs (DrillString, TopDriveController, WobController) under fmpy and libcosim, FMI 2.0 and 3.0."""

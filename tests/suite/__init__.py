@@ -1,0 +1,1 @@
+"""The rules of the test suite itself (the CI skip check)."""
