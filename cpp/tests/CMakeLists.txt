@@ -1,22 +1,26 @@
-add_executable(core_tests main.cpp test_waves.cpp test_friction.cpp test_contract.cpp test_axial.cpp test_blocking.cpp
-  test_wob_law.cpp test_coupled_friction.cpp)
+# The C++ unit tests. Every .cpp of this folder goes into core_tests; a TEST(name) in any of them registers
+# itself (harness.hpp); and each registered case becomes the ctest case core.<name> by itself: whenever the
+# binary is relinked, discover_cases.cmake asks it for its cases (core_tests --list) and writes the add_test
+# calls that ctest reads. There is no list of files or cases to keep up to date.
+file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(core_tests ${_test_sources})
 target_link_libraries(core_tests PRIVATE drillstring_core)
-set(_core_cases
-  travel_time_is_exact_to_one_step reflection_and_transmission_at_impedance_jump
-  lossless_pulse_keeps_shape_and_energy_over_100_round_trips lumped_inertias_reflect_without_numerical_loss
-  closed_form_node_law_matches_general_solver stuck_node_has_exactly_zero_speed
-  torque_below_breakaway_stops_the_string_exactly torque_above_breakaway_turns_the_bit
-  variable_table_names_are_unique_and_accessible invalid_parameters_name_the_parameter
-  serialised_state_restores_bit_for_bit time_is_start_plus_steps_times_dt
-  transfer_matrix_matches_closed_form_for_one_section paired_steps_equal_single_steps_bit_for_bit
-  axial_travel_time_is_exact_to_half_a_step_per_section axial_reflection_and_transmission_at_impedance_jump
-  static_hook_load_is_buoyed_weight_minus_weight_on_bit axial_state_round_trips_through_serialisation
-  wob_law_is_gain_times_abs_speed_plus_floor_at_every_step wob_law_samples_and_holds_on_the_start_time_grid
-  wob_law_parameters_are_checked_naming_them_and_their_range wob_law_table_is_unique_and_maps_onto_the_parameters
-  wob_law_state_round_trips_through_serialisation
-  coupled_node_with_the_other_component_at_rest_is_the_coulomb_law coupled_node_sticks_only_inside_the_friction_disc
-  coupled_node_slides_on_the_resultant_while_the_other_component_moves resultant_friction_splits_by_the_direction_cosines
-  batch_solve_equals_the_node_by_node_solve)
-foreach(case IN LISTS _core_cases)
-  add_test(NAME core.${case} COMMAND core_tests ${case})
-endforeach()
+
+set(_cases_file ${CMAKE_CURRENT_BINARY_DIR}/core_tests_cases.cmake)
+add_custom_command(OUTPUT ${_cases_file}
+  COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:core_tests> -D PREFIX=core. -D OUTPUT=${_cases_file}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/discover_cases.cmake
+  DEPENDS core_tests ${CMAKE_CURRENT_SOURCE_DIR}/discover_cases.cmake
+  COMMENT "Registering the ctest cases of core_tests"
+  VERBATIM)
+add_custom_target(core_tests_cases ALL DEPENDS ${_cases_file})
+
+# Read by ctest when it runs: the cases of the last build, or one failing case if core_tests was never built.
+set(_include_file ${CMAKE_CURRENT_BINARY_DIR}/core_tests_include.cmake)
+file(WRITE ${_include_file}
+  "if(EXISTS [==[${_cases_file}]==])\n"
+  "  include([==[${_cases_file}]==])\n"
+  "else()\n"
+  "  add_test(core.core_tests_not_built [==[${CMAKE_COMMAND}]==] -E false)\n"
+  "endif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_include_file})

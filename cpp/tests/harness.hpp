@@ -1,5 +1,5 @@
 // A minimal test harness: TEST(name) registers a case; CHECK/CHECK_NEAR record failures with their line.
-// `core_tests NAME` runs one case (one ctest entry each), `core_tests` runs all.
+// `core_tests NAME` runs one case, `core_tests` runs all, `core_tests --list` names them (see main.cpp).
 #pragma once
 #include <cmath>
 #include <cstdio>

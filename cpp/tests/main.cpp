@@ -1,8 +1,25 @@
+#include <cstdio>
 #include <cstring>
+#include <set>
+#include <string>
 
 #include "harness.hpp"
 
+// `core_tests` runs every case, `core_tests NAME` the case NAME (one ctest entry each), and
+// `core_tests --list` prints the names one per line: the build runs it to register the ctest entries
+// (discover_cases.cmake), so a TEST in any source file of this folder is a ctest case without a list to edit.
 int main(int argc, char** argv) {
+    std::set<std::string> names;
+    for (const auto& c : harness::registry()) {
+        if (!names.insert(c.name).second) {
+            std::printf("two TESTs are named %s: names must be unique\n", c.name.c_str());
+            return 2;
+        }
+    }
+    if (argc > 1 && std::strcmp(argv[1], "--list") == 0) {
+        for (const auto& c : harness::registry()) std::printf("%s\n", c.name.c_str());
+        return 0;
+    }
     int ran = 0, failed_cases = 0;
     for (const auto& c : harness::registry()) {
         if (argc > 1 && std::strcmp(argv[1], c.name.c_str()) != 0) continue;
