@@ -3,7 +3,7 @@
 Written from the document only (not from cpp/), so that agreement with the C++ core is evidence that
 both implement the documented scheme.  It is deliberately plain: interior nodes are vectorised with
 numpy arrays, the two boundary nodes are solved with scalar Python code, and nothing is optimised
-beyond that.  It is used by tests/test_reference_numpy.py (agreement on random cases) and by
+beyond that.  It is used by tests/core/test_agrees_with_numpy_reference.py (agreement on random cases) and by
 benchmarks/bench_core.py (the "ratio against NumPy" figure).
 
 Usage::

@@ -22,7 +22,7 @@ torsional one"). Writes into output_dir (default out/coupled_friction):
    collars). With coupling 0 the axial motion does not touch the torsion. Prints stuck fraction and
    severity over 60-120 s.
 
-``--quick`` runs fewer points and shorter runs (a few seconds; used by tests/test_coupled_friction_example.py).
+``--quick`` runs fewer points and shorter runs (a few seconds; used by tests/examples/test_coupled_friction_script.py).
 Everything is SI inside; RPM appears only on figure axes and in printed tables.
 
 A string of several sections (pipe over collars) follows the same law per section; there the simulated
