@@ -6,12 +6,12 @@ The rule that a skipped test fails under CI lives in tests/helpers/skip_policy.p
 from pathlib import Path
 
 import pytest
+from fmpy import extract, read_model_description
 
-pytest.register_assert_rewrite("tests.helpers")  # their asserts report values as a test's own do
+import drillstring.fmu as dfmu
 
-from fmpy import extract, read_model_description  # noqa: E402
+pytest.register_assert_rewrite("tests.helpers")  # before their import: their asserts then show values too
 
-import drillstring.fmu as dfmu  # noqa: E402
 from tests.helpers.fmu import VERSIONS  # noqa: E402
 
 pytest_plugins = ("pytester", "tests.helpers.skip_policy")
