@@ -5,7 +5,7 @@ import importlib.util
 import numpy as np
 
 from drillstring import data as dsd
-from rig_records import EXAMPLE
+from tests.helpers.rig_records import EXAMPLE
 
 COLUMNS = {"SRPM": "topdrive.speed", "STOR": "topdrive.torque", "HKLD": "hook.load", "DRPM": "bit.speed"}
 

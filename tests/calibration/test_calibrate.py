@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import drillstring as ds
-from rig_records import DAMPING, MU_D, MU_S, record
+from tests.helpers.rig_records import DAMPING, MU_D, MU_S, record
 
 TRUE = {MU_S: 0.45, MU_D: 0.225}
 
@@ -80,7 +80,6 @@ def test_trace_objective_on_a_start_up_and_its_first_plateau():
 
 
 def test_candidates_run_on_a_dask_local_cluster():
-    pytest.importorskip("dask.distributed")
     case, rig = record("plateaus")
     kw = dict(fit=MU_D, window=(30.0, 110.0), initial={MU_D: 0.25}, profile_points=0, max_evaluations=12)
     serial = ds.calibrate(case, rig, serial=True, **kw)

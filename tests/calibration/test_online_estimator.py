@@ -7,7 +7,7 @@ import pytest
 
 import drillstring as ds
 from drillstring.estimation import OnlineEstimator
-from rig_records import MU_D, RPM, truth_case
+from tests.helpers.rig_records import MU_D, RPM, truth_case
 
 STEP_AT, AFTER = 300.0, 0.27  # μ_d steps from 0.225 to 0.27 (a new formation) at 300 s
 

@@ -6,7 +6,7 @@ import json
 import pytest
 
 from drillstring.cli.calibration import add_calibrate_parser, add_replay_parser
-from rig_records import EXAMPLE
+from tests.helpers.rig_records import EXAMPLE
 
 MAP = "SRPM=topdrive.speed,STOR=topdrive.torque,HKLD=hook.load,DRPM=bit.speed"
 DELAY = "topdrive.speed=0.2,topdrive.torque=0.2,hook.load=0.2"

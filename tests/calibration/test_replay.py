@@ -8,7 +8,7 @@ import pytest
 import drillstring as ds
 from drillstring.calibration.replay import drive_setup
 from drillstring.data import Channel, RigData
-from rig_records import record
+from tests.helpers.rig_records import record
 
 
 def test_replaying_a_simulated_record_gives_back_its_torque_to_the_noise_level():

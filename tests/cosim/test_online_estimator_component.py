@@ -2,12 +2,10 @@
 
 import pytest
 
-fmpy = pytest.importorskip("fmpy")
-
-import drillstring as ds  # noqa: E402
-import drillstring.fmu as dfmu  # noqa: E402
-from drillstring import cosim  # noqa: E402
-from drillstring.estimation import OnlineEstimator  # noqa: E402
+import drillstring as ds
+import drillstring.fmu as dfmu
+from drillstring import cosim
+from drillstring.estimation import OnlineEstimator
 
 MU_D = "side_friction.dynamic_coefficient"
 STRING = {"topdrive.mode": 1, "pipe.length": 1000.0, "bha.length": 0.0, "solver.cell_length": 25.0,

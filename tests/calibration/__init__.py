@@ -1,0 +1,1 @@
+"""Rig records against the model: replay, offline calibration, online estimation."""
