@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh machine: makes .venv, installs the package with its test extras (the
-# C++ extension and FMUs are built by pip), builds and runs the C++ unit tests (ctest), then pytest.
+# C++ extension and FMUs are built by pip), builds and runs the C++ unit tests (ctest), ruff and mypy, then pytest.
 # pytest's settings are in pyproject.toml ([tool.pytest.ini_options]: strict, -ra lists every skip with its
 # reason); with CI set (.ci/run) or DRILLSTRING_NO_SKIP=1 any skip fails. Extra arguments go to pytest.
 set -euo pipefail
@@ -19,5 +19,9 @@ cmake -S . -B build/ctest -G Ninja -DDRILLSTRING_BUILD_TESTS=ON -DDRILLSTRING_BU
   || { cat build/ctest.configure.log; exit 1; }
 cmake --build build/ctest --parallel 2
 ctest --test-dir build/ctest --output-on-failure --no-tests=error
+
+# Static checks (settings in pyproject.toml): lint of the package and the tests, types of the package.
+.venv/bin/ruff check python/ tests/
+.venv/bin/mypy
 
 .venv/bin/python -m pytest -q "$@"

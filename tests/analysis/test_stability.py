@@ -9,7 +9,6 @@ import drillstring as ds
 from drillstring.analysis import (BitRock, RegenerativeLoop, StringModel, axial_lines, boundary_on_line,
                                   nyquist_plot, operating_point, simulated_growth, stability_map,
                                   torsional_lines, velocity_weakening_stability)
-from drillstring.analysis.stability import bit_torque
 
 W_SEED = 97347.0
 

@@ -1,6 +1,5 @@
 """The sweep metrics that need the axial model: bit-bounce fraction and rate of penetration, on the
 regenerative bit (bit.model 2) in steady drilling and in bit bouncing."""
-import numpy as np
 
 import drillstring as ds
 from drillstring.sweep import _metric_functions

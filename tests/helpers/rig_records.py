@@ -6,7 +6,7 @@ channels logged 0.2 s late, 1 % torque noise, 0.5 RPM steps, a 1 Hz downhole bit
 """
 
 import dataclasses
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import drillstring as ds
@@ -29,7 +29,7 @@ def truth_case(times, rpm, **parameters) -> ds.Case:
                                                                   "values": [r * RPM for r in rpm]}}).validate()
 
 
-@lru_cache(maxsize=None)
+@cache
 def record(kind: str, seed: int = 11):
     """``(truth case, RigData with the surface delay removed)`` of a named programme.
 

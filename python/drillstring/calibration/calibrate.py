@@ -36,7 +36,7 @@ import sys
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -138,7 +138,7 @@ class Problem:
 def _features(problem: Problem, source: Callable[[str, np.ndarray], np.ndarray]) -> List[float]:
     """The feature vector in ``problem.keys`` order, from ``source(channel, stamps) -> values``."""
     out: List[float] = []
-    cache: Dict[Tuple[str, str], Dict[str, float]] = {}
+    cache: Dict[Tuple[str, str], Dict[str, Any]] = {}  # features, or the trace under "values"
     t0, t1 = problem.window
     for channel, label, what in problem.keys:
         ch = problem.data[channel]
@@ -186,7 +186,8 @@ def build_problem(case: Case, data: RigData, drive: Sequence[str], target: Seque
             c = data[name].window(t0, t1)
             if c.samples < 2:
                 raise ValueError(f"target: {name!r} has fewer than 2 samples in the window [{t0:g}, {t1:g}] s")
-            sigma = max(math.sqrt(feat.noise_variance(c.values)), rel_floor * float(np.sqrt(np.mean(c.values ** 2))), 1e-12)
+            rms = float(np.sqrt(np.mean(c.values ** 2)))
+            sigma = max(math.sqrt(feat.noise_variance(c.values)), rel_floor * rms, 1e-12)
             for i, v in enumerate(c.values):
                 keys.append((name, "trace", str(i)))
                 measured.append(float(v))
@@ -312,7 +313,8 @@ class CalibrationResult:
     history: List[Tuple[Dict[str, float], float]] = field(default_factory=list)
     profiles: Dict[str, Tuple[List[float], List[float]]] = field(default_factory=dict)
     data: Optional[RigData] = None
-    interval: Dict[str, List[float]] = field(default_factory=dict)  # range of the points within the 68 % misfit threshold
+    # range of the points within the 68 % misfit threshold
+    interval: Dict[str, List[float]] = field(default_factory=dict)
 
     def relative_sigma(self, name: str) -> float:
         return self.sigma[name] / abs(self.values[name]) if self.values[name] != 0 else math.inf
@@ -393,8 +395,9 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
               target: Union[str, Sequence[str]] = ("topdrive.torque",), *, objective: str = "features",
               method: str = "least_squares", bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
               initial: Optional[Mapping[str, float]] = None, segments: Optional[Sequence[feat.Segment]] = None,
-              rel_floor: float = 0.002, cycle_floor: float = 0.02, max_evaluations: int = 200, identified_below: float = IDENTIFIED_BELOW,
-              profile_points: int = 5, scatter_replicas: int = 6, serial: bool = False, client=None, scheduler: Optional[str] = None,
+              rel_floor: float = 0.002, cycle_floor: float = 0.02, max_evaluations: int = 200,
+              identified_below: float = IDENTIFIED_BELOW, profile_points: int = 5, scatter_replicas: int = 6,
+              serial: bool = False, client=None, scheduler: Optional[str] = None,
               workers: int = 2, progress: Union[bool, Callable[[int, float], None]] = False,
               seed: int = 0) -> CalibrationResult:
     """Fit the parameters ``fit`` of ``case`` to the measured ``target`` channels of ``data``.
@@ -539,7 +542,8 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
         history = list(ev.history)
     values = values_of(u)
     sigma = {n: float(sd_u[i] * abs(x0[i])) for i, n in enumerate(names)}
-    bounds_seen = {n: sorted((float(interval[i][0] * x0[i]), float(interval[i][1] * x0[i]))) for i, n in enumerate(names)}
+    bounds_seen = {n: sorted((float(interval[i][0] * x0[i]), float(interval[i][1] * x0[i])))
+                   for i, n in enumerate(names)}
     return CalibrationResult(
         parameters=params, values=values, sigma=sigma, correlation=corr, cost=cost, initial_cost=initial_cost,
         residuals=dict(zip(labels, map(float, r))), features_measured=dict(zip(labels, map(float, problem.measured))),

@@ -44,8 +44,9 @@ def plot_replay(rep, path: Path, title: str = "replay") -> Path:
         mask = (rep.result.time >= rep.window[0]) & (rep.result.time <= rep.window[1])
         s, _ = _display(name, rep.result[name][mask])  # the run at its own resolution, not at the stamps
         ax.plot(c.time, m, ".", ms=2, color="0.4", label="measured")
+        noise = c.noise_rms / max(np.sqrt(np.mean(c.measured ** 2)), 1e-300)
         ax.plot(rep.result.time[mask], s, "-", lw=1.0, color="C3",
-                label=f"simulated (rms misfit {c.rms_relative * 100:.2g} %, noise {c.noise_rms / max(np.sqrt(np.mean(c.measured ** 2)), 1e-300) * 100:.2g} %)")
+                label=f"simulated (rms misfit {c.rms_relative * 100:.2g} %, noise {noise * 100:.2g} %)")
         ax.set_ylabel(f"{name} [{unit}]")
         ax.legend(loc="upper left", fontsize=8)
         ax.grid(alpha=0.3)

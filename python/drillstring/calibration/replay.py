@@ -29,7 +29,8 @@ import numpy as np
 
 from .. import metrics
 from ..case import Case
-from ..data import RigData
+from ..result import Result
+from ..data import Channel, RigData
 from ..table import INPUT, OUTPUT, variable
 from . import features as feat
 
@@ -46,7 +47,8 @@ def _names(x, what: str) -> List[str]:
     return names
 
 
-def drive_setup(data: RigData, drive: Sequence[str]) -> Tuple[Dict[str, float], Dict[str, Tuple[np.ndarray, np.ndarray]]]:
+def drive_setup(data: RigData,
+                drive: Sequence[str]) -> Tuple[Dict[str, float], Dict[str, Tuple[np.ndarray, np.ndarray]]]:
     """Parameters (``topdrive.mode``) and input schedules that make the model follow ``drive``."""
     params: Dict[str, float] = {}
     inputs: Dict[str, Tuple[np.ndarray, np.ndarray]] = {}
@@ -104,13 +106,13 @@ class Comparison:
 class ReplayResult:
     """What :func:`replay` returns: the run, the comparisons and the features of both sides."""
 
-    result: object  # drillstring.Result
+    result: Result
     comparisons: Dict[str, Comparison]
     window: Tuple[float, float]
     drive: List[str]
-    features_measured: Dict[str, Dict[str, float]] = field(default_factory=dict)
-    features_simulated: Dict[str, Dict[str, float]] = field(default_factory=dict)
-    bit_speed: Optional[object] = None  # the measured downhole bit.speed Channel, if the data has one
+    features_measured: Dict[str, Dict[str, Dict[str, float]]] = field(default_factory=dict)
+    features_simulated: Dict[str, Dict[str, Dict[str, float]]] = field(default_factory=dict)
+    bit_speed: Optional[Channel] = None  # the measured downhole bit.speed, if the data has one
 
     def __getitem__(self, name: str) -> Comparison:
         return self.comparisons[name]
@@ -171,7 +173,7 @@ def _clean(x):
 def simulate_driven(case: Case, data: RigData, drive: Sequence[str], t_end: float,
                     parameters: Optional[Mapping[str, float]] = None, output_interval: float = SIM_INTERVAL):
     """The case run to ``t_end`` with the drive channels as inputs and ``parameters`` overriding."""
-    from ..simulation import simulate
+    from ..run import simulate
 
     drive_params, schedules = drive_setup(data, drive)
     params = dict(case.parameters)
@@ -231,7 +233,8 @@ def replay(case: Case, data: RigData, drive: Union[str, Sequence[str]] = ("topdr
     if segments is None:
         speed = data[drive[0]] if drive[0] == "topdrive.speed" else None
         segments = feat.find_segments(speed.time, speed.values, (t0, t1)) if speed is not None else []
-    fm, fs = {}, {}
+    fm: Dict[str, Dict[str, Dict[str, float]]] = {}  # channel → segment label → feature → value
+    fs: Dict[str, Dict[str, Dict[str, float]]] = {}
     for name, c in comps.items():
         fm[name], fs[name] = {}, {}
         for seg in segments:

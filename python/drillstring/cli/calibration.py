@@ -34,7 +34,8 @@ def _add_data_options(p) -> None:
     p.add_argument("case", type=Path, help="case file (TOML) with the string and the parameters")
     p.add_argument("data", type=Path, help="rig record: CSV (header 'NAME [unit]') or LAS 2.0 (.las)")
     p.add_argument("--map", action="append", default=[], metavar="MNEMONIC=NAME",
-                   help="map a column of the file to a variable name, e.g. --map SRPM=topdrive.speed,STOR=topdrive.torque")
+                   help="map a column of the file to a variable name, "
+                        "e.g. --map SRPM=topdrive.speed,STOR=topdrive.torque")
     p.add_argument("--unit", action="append", default=[], metavar="COLUMN=UNIT",
                    help="give or override a column's unit, e.g. --unit STOR=kft.lbf")
     p.add_argument("--delay", action="append", default=[], metavar="NAME=SECONDS",

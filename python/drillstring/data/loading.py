@@ -159,7 +159,8 @@ def _index_kind(name: str, unit: Optional[str]) -> str:
     return "depth" if name.strip().lower() in ("depth", "dept", "md", "bpos") and unit is None else "time"
 
 
-def _index_values(cells: List[str], head_unit: Optional[str], unit_option: Optional[str], where, col: int) -> np.ndarray:
+def _index_values(cells: List[str], head_unit: Optional[str], unit_option: Optional[str], where,
+                  col: int) -> np.ndarray:
     unit = unit_option or head_unit
     out = np.empty(len(cells))
     first_number = _is_number(cells[0]) if cells else True

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Dict, Iterable, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 METHODS = ("zoh", "linear")
 DEFAULT_GAP_FACTOR = 3.0  # a pause longer than 3 median intervals is a gap, not jitter
@@ -77,16 +78,16 @@ class Channel:
         idx = np.nonzero(d > factor * np.median(d))[0]
         return [(float(self.time[i]), float(self.time[i + 1])) for i in idx]
 
-    def window(self, start: float, end: float) -> "Channel":
+    def window(self, start: float, end: float) -> Channel:
         """The samples with ``start <= t <= end``."""
         m = (self.time >= start) & (self.time <= end)
         return replace(self, time=self.time[m], values=self.values[m])
 
-    def shifted(self, delay: float) -> "Channel":
+    def shifted(self, delay: float) -> Channel:
         """The channel with every stamp moved by ``-delay`` (undo a known transmission delay)."""
         return replace(self, time=self.time - float(delay))
 
-    def at(self, t: Sequence[float], method: str = "linear") -> np.ndarray:
+    def at(self, t: ArrayLike, method: str = "linear") -> np.ndarray:
         """Values interpolated at ``t`` (hold or linear; constant beyond the ends, no filter)."""
         t = np.asarray(t, dtype=float)
         _check_method(method)
@@ -98,7 +99,7 @@ class Channel:
         return self.values[i]
 
 
-def channel_from_samples(name: str, time: Sequence[float], values: Sequence[float], *, unit: str = "1",
+def channel_from_samples(name: str, time: ArrayLike, values: ArrayLike, *, unit: str = "1",
                          source: str = "", source_unit: str = "") -> Tuple[Channel, List[str]]:
     """A :class:`Channel` from raw samples, and what had to be repaired in words.
 
@@ -158,7 +159,8 @@ class RigData:
         try:
             return self._channels[name]
         except KeyError:
-            raise KeyError(f"{self.source or 'data'}: no channel {name!r} (channels: {', '.join(self.names)})") from None
+            channels = ", ".join(self.names)
+            raise KeyError(f"{self.source or 'data'}: no channel {name!r} (channels: {channels})") from None
 
     def __contains__(self, name: object) -> bool:
         return name in self._channels
@@ -190,29 +192,29 @@ class RigData:
         return f"<RigData {self.source or ''} {parts}>"
 
     # --- derived data ------------------------------------------------------------------------------
-    def select(self, names: Sequence[str]) -> "RigData":
+    def select(self, names: Sequence[str]) -> RigData:
         return RigData([self[n] for n in names], source=self.source, issues=self.issues, index=self.index)
 
-    def window(self, start: float, end: float) -> "RigData":
+    def window(self, start: float, end: float) -> RigData:
         """Every channel cut to ``start <= t <= end``."""
         return RigData([c.window(start, end) for c in self._channels.values()], source=self.source,
                        issues=self.issues, index=self.index)
 
-    def shifted(self, delays: Dict[str, float]) -> "RigData":
+    def shifted(self, delays: Dict[str, float]) -> RigData:
         """Channels named in ``delays`` moved earlier by their delay [s] (known transmission lags)."""
         for n in delays:
             self[n]  # unknown names are errors
         return RigData([c.shifted(delays.get(n, 0.0)) for n, c in self._channels.items()], source=self.source,
                        issues=self.issues, index=self.index)
 
-    def with_channel(self, channel: Channel) -> "RigData":
+    def with_channel(self, channel: Channel) -> RigData:
         chans = dict(self._channels)
         chans[channel.name] = channel
         return RigData(chans.values(), source=self.source, issues=self.issues, index=self.index)
 
     def resample(self, dt: float, method: str = "zoh", *, names: Optional[Sequence[str]] = None,
                  start: Optional[float] = None, end: Optional[float] = None, anti_alias: bool = True,
-                 fill: bool = False, gap_factor: float = DEFAULT_GAP_FACTOR) -> "Resampled":
+                 fill: bool = False, gap_factor: float = DEFAULT_GAP_FACTOR) -> Resampled:
         """All (or ``names``) channels on one time base ``start, start + dt, ...`` (module docstring)."""
         _check_method(method)
         if not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0):

@@ -80,6 +80,7 @@ def to_si(values: np.ndarray, unit: str, target: Optional[str] = None) -> Tuple[
     if goal is None:
         base = q.to_base_units()
         return np.asarray(base.magnitude, dtype=float), table_style(f"{base.units:~}")
+    assert target is not None  # goal is None exactly when target is
     return np.asarray(q.to(goal.units).magnitude, dtype=float) / goal.magnitude, target
 
 
@@ -95,7 +96,7 @@ def _source_quantity(unit: str, goal, target: Optional[str]):
             return q
         first_error = first_error or ValueError(
             f"unit {unit!r} ({q.dimensionality}) cannot be converted to {target} ({goal.dimensionality})")
-    raise first_error
+    raise first_error or ValueError(f"unit {unit!r} is not understood")
 
 
 def _case_variants(unit: str) -> List[str]:

@@ -191,6 +191,7 @@ class OnlineEstimator:
 
     def _assimilate(self, t: float) -> None:
         w = self._window
+        assert self._window_start is not None  # set by the first update
         dt = t - self._window_start
         self._window, self._window_start = _Window(), t
         if len(w.measured) < 3:
