@@ -12,6 +12,7 @@ add_library(drillstring_core STATIC
   src/controllers.cpp
   src/axial.cpp
   src/wob_law.cpp
+  src/autodriller.cpp
   src/coupled_friction.cpp
   src/table.cpp)
 target_include_directories(drillstring_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

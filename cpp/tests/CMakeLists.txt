@@ -1,5 +1,5 @@
 add_executable(core_tests main.cpp test_waves.cpp test_friction.cpp test_contract.cpp test_axial.cpp test_blocking.cpp
-  test_wob_law.cpp test_coupled_friction.cpp)
+  test_wob_law.cpp test_coupled_friction.cpp test_autodriller.cpp)
 target_link_libraries(core_tests PRIVATE drillstring_core)
 set(_core_cases
   travel_time_is_exact_to_one_step reflection_and_transmission_at_impedance_jump
@@ -16,7 +16,8 @@ set(_core_cases
   wob_law_state_round_trips_through_serialisation
   coupled_node_with_the_other_component_at_rest_is_the_coulomb_law coupled_node_sticks_only_inside_the_friction_disc
   coupled_node_slides_on_the_resultant_while_the_other_component_moves resultant_friction_splits_by_the_direction_cosines
-  batch_solve_equals_the_node_by_node_solve)
+  batch_solve_equals_the_node_by_node_solve
+  autodriller_wob_loop_is_a_velocity_form_pi_on_the_start_time_grid autodriller_most_restrictive_loop_wins_then_the_limits autodriller_parameters_are_checked_naming_them_and_their_range autodriller_table_is_unique_and_maps_onto_the_parameters autodriller_state_round_trips_through_serialisation)
 foreach(case IN LISTS _core_cases)
   add_test(NAME core.${case} COMMAND core_tests ${case})
 endforeach()
