@@ -323,6 +323,8 @@ PYBIND11_MODULE(_core, m) {
     // The top-drive controllers and the WOB law have their own translation unit (bindings/controllers.cpp).
     void ds_register_controllers(py::module_&);
     ds_register_controllers(m);
+    void ds_register_autodriller(py::module_&);  // bindings/autodriller.cpp
+    ds_register_autodriller(m);
     m.def("variable_table", []() {
         py::list out;
         for (std::size_t i = 0; i < variable_count(); ++i) {
