@@ -13,6 +13,7 @@
 #     table_driven/         TableInstance, the instance of the small table-driven models below
 #     topdrive_controller/  the TopDriveController model (drillstring/controllers.hpp)
 #     wob_controller/       the WobController model (drillstring/wob_law.hpp)
+#     autodriller/          the AutoDriller model (drillstring/autodriller.hpp)
 #   generator/            writes modelDescription.xml from the variable tables at build time
 #
 # Outputs: ${CMAKE_CURRENT_BINARY_DIR}/<Model>-fmi2.fmu and <Model>-fmi3.fmu, zipped by CMake and
@@ -80,7 +81,8 @@ add_library(drillstring_fmu_models STATIC
   src/models/drillstring/case_file.cpp
   src/models/drillstring/model_info.cpp
   src/models/topdrive_controller/controller_model.cpp
-  src/models/wob_controller/wob_model.cpp)
+  src/models/wob_controller/wob_model.cpp
+  src/models/autodriller/autodriller_model.cpp)
 target_link_libraries(drillstring_fmu_models PUBLIC drillstring_fmi)
 drillstring_fmu_part(drillstring_fmu_models)
 
@@ -149,8 +151,9 @@ function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM)
 endfunction()
 
 # The string (src/models/drillstring), the top-drive controllers (src/models/topdrive_controller) and the
-# WOB law of seed 002 (src/models/wob_controller), each over the same FMI layer.
-foreach(_model DrillString TopDriveController WobController)
+# WOB law of seed 002 (src/models/wob_controller) and the autodriller (src/models/autodriller), each over
+# the same FMI layer.
+foreach(_model DrillString TopDriveController WobController AutoDriller)
   drillstring_add_fmi_api(${_model})
   drillstring_add_fmu(${_model} 2 ${_fmi2_platform})
   drillstring_add_fmu(${_model} 3 ${_fmi3_platform})

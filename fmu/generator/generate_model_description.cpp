@@ -3,7 +3,7 @@
 // what every FMU shares (fmu/src/fmi/description.hpp). CMake compiles and runs it at build time, so the
 // description is never kept by hand:
 //
-//   generate_model_description --fmi-version 2|3 --model DrillString|TopDriveController|WobController
+//   generate_model_description --fmi-version 2|3 --model DrillString|TopDriveController|WobController|AutoDriller
 //                              --version X.Y.Z --output FILE
 //
 // Units are parsed from the table's unit strings ("N.m.s/rad", "kg/m3", ...) into SI base-unit
@@ -23,10 +23,12 @@
 #include <string>
 #include <vector>
 
+#include "drillstring/autodriller.hpp"
 #include "drillstring/controllers.hpp"
 #include "drillstring/variables.hpp"
 #include "drillstring/wob_law.hpp"
 #include "fmi/description.hpp"
+#include "models/autodriller/autodriller_model.hpp"
 #include "models/drillstring/model_info.hpp"
 #include "models/topdrive_controller/controller_model.hpp"
 #include "models/wob_controller/wob_model.hpp"
@@ -301,7 +303,7 @@ void table_units(const Var* table, std::size_t count, std::vector<std::string>& 
         if (!table[i].integer && table[i].unit[0] != '\0') units.push_back(table[i].unit);
 }
 
-enum class Model { DrillString, TopDriveController, WobController };
+enum class Model { DrillString, TopDriveController, WobController, AutoDriller };
 Model g_model = Model::DrillString;  // which model is being written
 
 std::string unit_definitions(int fmi) {
@@ -310,6 +312,8 @@ std::string unit_definitions(int fmi) {
         table_units(controller_variables(), controller_variable_count(), units);
     } else if (g_model == Model::WobController) {
         table_units(wob_variables(), wob_variable_count(), units);
+    } else if (g_model == Model::AutoDriller) {
+        table_units(autodriller_variables(), autodriller_variable_count(), units);
     } else {
         for (std::size_t i = 0; i < variable_count(); ++i) {
             const VariableInfo& v = variable_table()[i];
@@ -371,6 +375,11 @@ std::string model_description(int fmi, const std::string& model, const std::stri
             token = fmu::wob_instantiation_token();
             description = fmu::kWobModelDescription;
             break;
+        case Model::AutoDriller:
+            vars = table_rows(fmi, autodriller_variables(), autodriller_variable_count());
+            token = fmu::autodriller_instantiation_token();
+            description = fmu::kAutoDrillerModelDescription;
+            break;
     }
     const std::string tool = "drillstring " + version + " (modelDescription generated from the variable table)";
     std::ostringstream os;
@@ -429,7 +438,7 @@ std::string model_description(int fmi, const std::string& model, const std::stri
 
 int usage() {
     std::cerr << "usage: generate_model_description --fmi-version 2|3 --model "
-                 "DrillString|TopDriveController|WobController --version X.Y.Z --output FILE\n";
+                 "DrillString|TopDriveController|WobController|AutoDriller --version X.Y.Z --output FILE\n";
     return 2;
 }
 
@@ -455,9 +464,11 @@ int main(int argc, char** argv) {
         g_model = Model::TopDriveController;
     } else if (model == fmu::kWobModelIdentifier) {
         g_model = Model::WobController;
+    } else if (model == fmu::kAutoDrillerModelIdentifier) {
+        g_model = Model::AutoDriller;
     } else {
         std::cerr << "generate_model_description: unknown model '" << model << "' (known: " << fmu::kModelIdentifier
-                  << ", " << fmu::kControllerModelIdentifier << ", " << fmu::kWobModelIdentifier << ")\n";
+                  << ", " << fmu::kControllerModelIdentifier << ", " << fmu::kWobModelIdentifier << ", " << fmu::kAutoDrillerModelIdentifier << ")\n";
         return 2;
     }
     try {

@@ -17,7 +17,9 @@ See docs/fmu.md for the variables, the time semantics, the state and the case-fi
 Two more models over the same glue: ``model="TopDriveController"`` (the top-drive controllers of
 :mod:`drillstring.controllers`) and ``model="WobController"`` (the WOB law of seed 002,
 ``W = wob.gain·|measured.bit_speed| + wob.floor``, :class:`drillstring.reduced.WOBLaw`; see
-docs/controllers.md); :func:`wob_start_values` gives the start values that make it a given ``WOBLaw``.
+docs/controllers.md); :func:`wob_start_values` gives the start values that make it a given ``WOBLaw``; ``model="AutoDriller"``
+(the hoist controller of :class:`drillstring.controllers.AutoDriller`, whose ``fmu_start_values()`` are its
+start values).
 """
 
 from __future__ import annotations
@@ -31,8 +33,8 @@ from typing import Any, Dict, List, Optional, Tuple, Union
 from .atomic import write_atomically
 
 # Models shipped as FMUs: the string, the top-drive controllers (drillstring.controllers) and the WOB law
-# of seed 002 (drillstring.reduced.WOBLaw).
-MODELS: Tuple[str, ...] = ("DrillString", "TopDriveController", "WobController")
+# of seed 002 (drillstring.reduced.WOBLaw) and the autodriller (drillstring.controllers.AutoDriller).
+MODELS: Tuple[str, ...] = ("DrillString", "TopDriveController", "WobController", "AutoDriller")
 FMI_VERSIONS: Tuple[int, ...] = (2, 3)
 
 _DATA_DIR = Path(__file__).resolve().parent / "fmu_data"

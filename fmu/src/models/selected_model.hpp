@@ -4,7 +4,8 @@
 //   TopDriveController  → ControllerInstance (topdrive_controller/controller_model.hpp), over
 //                         drillstring::Controller
 //   WobController       → WobInstance (wob_controller/wob_model.hpp), over drillstring::WobLaw
-// (the last two: TableInstance, table_driven/table_instance.hpp, the instance of the small table-driven
+//   AutoDriller         → AutoDrillerInstance (autodriller/autodriller_model.hpp), over drillstring::AutoDriller
+// (the last three: TableInstance, table_driven/table_instance.hpp, the instance of the small table-driven
 // models). A new model adds its folder here and one drillstring_add_model(...) in fmu/CMakeLists.txt.
 #pragma once
 #include <string>
@@ -20,6 +21,12 @@ inline std::string model_instantiation_token() { return controller_instantiation
 namespace drillstring::fmu {
 using ModelInstance = WobInstance;
 inline std::string model_instantiation_token() { return wob_instantiation_token(); }
+}  // namespace drillstring::fmu
+#elif defined(DS_FMU_MODEL_AUTODRILLER)
+#include "models/autodriller/autodriller_model.hpp"
+namespace drillstring::fmu {
+using ModelInstance = AutoDrillerInstance;
+inline std::string model_instantiation_token() { return autodriller_instantiation_token(); }
 }  // namespace drillstring::fmu
 #elif defined(DS_FMU_MODEL_DRILLSTRING)
 #include "models/drillstring/instance.hpp"

@@ -1,6 +1,6 @@
 """``drillstring fmu ...``: the FMU commands.
 
-    drillstring fmu export --fmi-version {2,3} --output PATH [--model DrillString|TopDriveController|WobController]
+    drillstring fmu export --fmi-version {2,3} --output PATH [--model MODEL]  (MODEL: drillstring.fmu.MODELS)
 """
 
 from __future__ import annotations
@@ -21,14 +21,17 @@ fmpy, the Open Simulation Platform (libcosim) or any FMI importer. Its variables
 
 --model TopDriveController writes the top-drive controllers (docs/controllers.md), --model WobController
 the WOB law of seed 002, bit.weight_on_bit = wob.gain*|measured.bit_speed| + wob.floor (connect
-DrillString bit.speed -> measured.bit_speed and bit.weight_on_bit -> bit.weight_on_bit).
+DrillString bit.speed -> measured.bit_speed and bit.weight_on_bit -> bit.weight_on_bit), --model
+AutoDriller the autodriller, hoist.velocity holding setpoint.weight_on_bit or setpoint.rate_of_penetration
+with a surface-torque limit (connect DrillString hook.load, topdrive.torque, bit.depth to measured.* and
+hoist.velocity -> hoist.velocity; docs/controllers.md).
 """
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """Registers ``fmu`` (with its ``export`` action) on the ``drillstring`` command's subparsers."""
     p = subparsers.add_parser(
-        "fmu", help="export the DrillString, TopDriveController or WobController FMU (FMI 2.0 / 3.0 Co-Simulation)",
+        "fmu", help="export an FMU of drillstring (" + ", ".join(fmu.MODELS) + "; FMI 2.0 / 3.0 Co-Simulation)",
         description="The DrillString FMU: the same solver as `drillstring simulate`, as an FMI "
                     "Co-Simulation FMU (FMI 2.0 or 3.0).")
     actions = p.add_subparsers(dest="fmu_command", metavar="ACTION")
