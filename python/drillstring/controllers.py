@@ -21,6 +21,10 @@ Every controller has ``step(t, measurements) -> motor torque`` where ``measureme
 of the FMU's inputs. Any object with such a ``step`` method, or a plain callable ``f(t, measurements)``,
 can be used wherever a controller is expected (:func:`closed_loop`, ``drillstring.cosim``).
 
+The autodriller (:class:`AutoDriller`, from :mod:`drillstring.autodriller`) closes the hoist loop: it
+moves the block to hold a weight on bit or a rate of penetration under a surface-torque limit, and runs
+in :func:`closed_loop` (``autodriller=``) beside a top-drive controller or alone.
+
 Timing: sample instants are ``t_first + k·h``; a call at time ``t`` takes every instant ``≤ t`` not yet
 taken with the measurements given and returns the held torque. Call it at least once per sample period.
 
@@ -37,6 +41,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Protocol, Tuple
 import numpy as np
 
 from . import _core, metrics
+from .autodriller import AutoDriller
 from .core_types import ControllerTuningDict, TableRowDict
 from .geometry import natural_frequencies, sections_of
 from .table import check_parameters, output_names, units
@@ -328,13 +333,17 @@ def schedule(value: Any, name: str) -> Callable[[float], float]:
 class ClosedLoopResult(TimeSeries):
     """Time series of a closed-loop run at the communication points: ``res["bit.speed"]``, ``res.time``.
 
-    Columns: ``setpoint.speed``, ``motor_torque`` (applied over the following step) and every output of
-    the string (``topdrive.speed``, ``topdrive.torque``, ``bit.speed``, ...); ``dt`` is the solver's step,
+    Columns: ``setpoint.speed`` and ``motor_torque`` (applied over the following step) with a top-drive
+    controller; ``setpoint.weight_on_bit``, ``setpoint.rate_of_penetration`` and ``hoist.velocity`` (the
+    block velocity applied over the following step) with an autodriller; and every output of the string
+    (``topdrive.speed``, ``topdrive.torque``, ``bit.speed``, ...); ``dt`` is the solver's step,
     ``wall_time`` the seconds the run took.
     """
 
     def __init__(self, time: Any, data: Mapping[str, Any], dt: float, wall_time: float):
-        super().__init__(time, data, units={"setpoint.speed": "rad/s", "motor_torque": "N.m",
+        own = {"setpoint.speed": "rad/s", "motor_torque": "N.m", "setpoint.weight_on_bit": "N",
+               "setpoint.rate_of_penetration": "m/s"}
+        super().__init__(time, data, units={**{n: u for n, u in own.items() if n in data},
                                             **{n: u for n, u in units().items() if n in data}})
         self.dt = dt
         self.wall_time = wall_time
@@ -342,45 +351,79 @@ class ClosedLoopResult(TimeSeries):
     def summary(self, window: Optional[Tuple[float, float]] = None) -> Dict[str, float]:
         mask = metrics.window_mask(self.time, window)
         bit = self["bit.speed"][mask]
-        return {"stick_slip_severity": metrics.stick_slip_severity(bit),
-                "bit_stuck_fraction": metrics.stuck_fraction(bit),
-                "bit_speed_mean": float(np.mean(bit)), "bit_speed_min": float(np.min(bit)),
-                "bit_speed_max": float(np.max(bit)),
-                "surface_torque_mean": float(np.mean(self["topdrive.torque"][mask])),
-                "motor_torque_max": float(np.max(np.abs(self["motor_torque"][mask])))}
+        out = {"stick_slip_severity": metrics.stick_slip_severity(bit),
+               "bit_stuck_fraction": metrics.stuck_fraction(bit),
+               "bit_speed_mean": float(np.mean(bit)), "bit_speed_min": float(np.min(bit)),
+               "bit_speed_max": float(np.max(bit)),
+               "surface_torque_mean": float(np.mean(self["topdrive.torque"][mask]))}
+        if "motor_torque" in self.names:
+            out["motor_torque_max"] = float(np.max(np.abs(self["motor_torque"][mask])))
+        return out
 
 
-def closed_loop(controller, parameters: Optional[dict] = None, *, t_end: float, setpoint,
+def _velocity_of(autodriller: StepController, t: float, measurements: Mapping[str, float]) -> float:
+    v = autodriller.step(t, measurements)
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        raise ValueError(f"autodriller.step returned {v!r} at t = {t:.6g} s, not a number") from None
+    if not math.isfinite(v):
+        raise ValueError(f"autodriller.step returned {v} at t = {t:.6g} s (hoist.velocity must be finite)")
+    return v
+
+
+def closed_loop(controller, parameters: Optional[dict] = None, *, t_end: float, setpoint=None,
                 inputs: Optional[Mapping[str, object]] = None, communication_step: Optional[float] = None,
-                sections=None, side_friction_profile=None, simulator=None,
+                sections=None, side_friction_profile=None, simulator=None, autodriller=None,
+                weight_on_bit=0.0, rate_of_penetration=0.0,
                 progress: Union[bool, Callable[[float], object], None] = False) -> ClosedLoopResult:
-    """Runs ``controller`` against the in-process string (``drillstring.Simulator``, ``topdrive.mode`` 0).
+    """Runs ``controller`` (and/or ``autodriller``) against the in-process string (``drillstring.Simulator``).
 
     At every communication point ``t`` (every ``communication_step`` seconds, rounded to whole solver
     steps; default one solver step): ``measurements = {"setpoint.speed": setpoint(t), "measured.speed":
     topdrive.speed, "measured.torque": topdrive.torque}`` at ``t``; ``u = controller.step(t,
-    measurements)`` is held on ``topdrive.motor_torque`` over the step to the next point. This is the
-    Gauss-Seidel order controller → string of ``drillstring.cosim`` and of fmpy's ``step_finished``.
+    measurements)`` is held on ``topdrive.motor_torque`` (``topdrive.mode`` 0) over the step to the next
+    point. This is the Gauss-Seidel order controller → string of ``drillstring.cosim`` and of fmpy's
+    ``step_finished``.
 
-    ``setpoint`` and the other string ``inputs`` are constants, ``(times, values)`` pairs or functions of
-    time, evaluated at the communication points. ``simulator``: an existing ``Simulator`` to continue
-    (then ``parameters``, ``sections`` and ``side_friction_profile`` must be omitted).
+    ``autodriller`` (a :class:`drillstring.autodriller.AutoDriller` or anything with ``step(t,
+    measurements)`` returning a block velocity): at the same points it gets ``setpoint.weight_on_bit =
+    weight_on_bit(t)``, ``setpoint.rate_of_penetration = rate_of_penetration(t)`` and the string's
+    ``hook.load``, ``topdrive.torque``, ``bit.depth``, ``bit.weight`` as ``measured.hook_load``,
+    ``measured.torque``, ``measured.bit_depth``, ``measured.weight_on_bit``; its output is held on
+    ``hoist.velocity`` (``axial.enabled`` 1, ``axial.top_mode`` 0). ``controller`` may then be None (the
+    top drive as the parameters say, e.g. ``topdrive.mode`` 1 at ``topdrive.speed_command``).
+
+    ``setpoint``, ``weight_on_bit``, ``rate_of_penetration`` and the other string ``inputs`` are
+    constants, ``(times, values)`` pairs or functions of time, evaluated at the communication points.
+    ``simulator``: an existing ``Simulator`` to continue (then ``parameters``, ``sections`` and
+    ``side_friction_profile`` must be omitted).
     """
+    from .autodriller import STRING_OUTPUTS
     from .simulator import Simulator
 
-    ctrl = as_controller(controller)
+    if controller is None and autodriller is None:
+        raise ValueError("controller: give a top-drive controller, an autodriller or both")
+    ctrl = as_controller(controller) if controller is not None else None
+    driller = as_controller(autodriller) if autodriller is not None else None
+    if ctrl is not None and setpoint is None:
+        raise ValueError("setpoint: a top-drive controller needs a speed set-point")
     if simulator is None:
         params = dict(parameters or {})
-        mode = params.setdefault("topdrive.mode", 0)
-        if mode != 0:
-            raise ValueError(f"topdrive.mode: a top-drive controller needs mode 0 (motor torque), got {mode!r}")
+        if ctrl is not None:
+            mode = params.setdefault("topdrive.mode", 0)
+            if mode != 0:
+                raise ValueError(f"topdrive.mode: a top-drive controller needs mode 0 (motor torque), got {mode!r}")
         sim = Simulator(params, sections=sections, side_friction_profile=side_friction_profile)
     else:
         if parameters is not None or sections is not None or side_friction_profile is not None:
             raise ValueError("simulator: give either a simulator or parameters/sections/side_friction_profile")
         sim = simulator
-        if sim.parameters["topdrive.mode"] != 0:
+        if ctrl is not None and sim.parameters["topdrive.mode"] != 0:
             raise ValueError("topdrive.mode: a top-drive controller needs mode 0 (motor torque)")
+    if driller is not None and (sim.parameters["axial.enabled"] != 1 or sim.parameters["axial.top_mode"] != 0):
+        raise ValueError("autodriller: needs axial.enabled = 1 and axial.top_mode = 0 (the block velocity "
+                         "hoist.velocity drives the string)")
     try:
         t_end = float(t_end)
     except (TypeError, ValueError):
@@ -395,16 +438,28 @@ def closed_loop(controller, parameters: Optional[dict] = None, *, t_end: float, 
         if not math.isfinite(h) or h <= 0:
             raise ValueError(f"communication_step: must be > 0, got {communication_step!r}")
         n = max(1, int(round(h / dt)))
-    sp = schedule(setpoint, "setpoint")
+    own: Dict[str, Callable[[float], float]] = {}
+    if ctrl is not None:
+        own["setpoint.speed"] = schedule(setpoint, "setpoint")
+    if driller is not None:
+        own["setpoint.weight_on_bit"] = schedule(weight_on_bit, "weight_on_bit")
+        own["setpoint.rate_of_penetration"] = schedule(rate_of_penetration, "rate_of_penetration")
+    driven: Dict[str, str] = {}
+    if ctrl is not None:
+        driven["topdrive.motor_torque"] = "the controller's output"
+    if driller is not None:
+        driven["hoist.velocity"] = "the autodriller's output"
     others = {}
     for name, value in (inputs or {}).items():
-        if name == "topdrive.motor_torque":
-            raise ValueError("inputs: topdrive.motor_torque is the controller's output")
+        if name in driven:
+            raise ValueError(f"inputs: {name} is {driven[name]}")
         sim.get(name)  # unknown names raise
         others[name] = schedule(value, name)
     outs = output_names()
+    columns = list(own) + [c for c, on in (("motor_torque", ctrl), ("hoist.velocity", driller)) if on is not None]
+    columns += [o for o in outs if o not in columns]
     steps = int(math.floor((t_end - sim.time) / dt / n + 1e-9))
-    rows = np.empty((steps + 1, len(outs) + 2))
+    rows = np.empty((steps + 1, len(columns)))
     times = np.empty(steps + 1)
     report: Callable[[float], object] = (lambda f: True)
     if progress is True:
@@ -417,26 +472,33 @@ def closed_loop(controller, parameters: Optional[dict] = None, *, t_end: float, 
     for k in range(steps + 1):
         t = sim.time
         y = sim.outputs()
-        w_sp = sp(t)
-        u = _torque_of(ctrl, t, {"setpoint.speed": w_sp, "measured.speed": y["topdrive.speed"],
-                                 "measured.torque": y["topdrive.torque"]})
+        row = {name: f(t) for name, f in own.items()}
+        if ctrl is not None:
+            row["motor_torque"] = _torque_of(ctrl, t, {"setpoint.speed": row["setpoint.speed"],
+                                                       "measured.speed": y["topdrive.speed"],
+                                                       "measured.torque": y["topdrive.torque"]})
+        if driller is not None:
+            m = {"setpoint.weight_on_bit": row["setpoint.weight_on_bit"],
+                 "setpoint.rate_of_penetration": row["setpoint.rate_of_penetration"],
+                 **{name: y[source] for name, source in STRING_OUTPUTS.items()}}
+            row["hoist.velocity"] = _velocity_of(driller, t, m)
         times[k] = t
-        rows[k, 0] = w_sp
-        rows[k, 1] = u
-        rows[k, 2:] = [y[name] for name in outs]
+        rows[k] = [row[c] if c in row else y[c] for c in columns]
         if k == steps:
             break
-        sim.set_input("topdrive.motor_torque", u)
+        if ctrl is not None:
+            sim.set_input("topdrive.motor_torque", row["motor_torque"])
+        if driller is not None:
+            sim.set_input("hoist.velocity", row["hoist.velocity"])
         for name, f in others.items():
             sim.set_input(name, f(t))
         sim.step(n)
         if k % every == 0 and report((k + 1) / steps) is False:
             times, rows = times[:k + 1], rows[:k + 1]
             break
-    data = {"setpoint.speed": rows[:, 0], "motor_torque": rows[:, 1]}
-    data.update({name: rows[:, 2 + i] for i, name in enumerate(outs)})
+    data = {name: rows[:, i] for i, name in enumerate(columns)}
     return ClosedLoopResult(times, data, dt, _time.perf_counter() - start)
 
 
-__all__ = ["CallableController", "ClosedLoopResult", "Controller", "MEASUREMENTS", "SoftTorque", "StiffPI",
+__all__ = ["AutoDriller", "CallableController", "ClosedLoopResult", "Controller", "MEASUREMENTS", "SoftTorque", "StiffPI",
            "ZTorque", "as_controller", "closed_loop", "controller_variables", "from_parameters", "schedule"]

@@ -80,6 +80,13 @@ class System:
                        output: str = "motor_torque") -> PythonComponent:
         return self._add(PythonComponent(name, controller, inputs, output))
 
+    def add_autodriller(self, name: str, autodriller) -> PythonComponent:
+        """An autodriller run in Python (:class:`drillstring.autodriller.AutoDriller`): the inputs of the
+        AutoDriller FMU (``setpoint.weight_on_bit``, ..., ``measured.weight_on_bit``), output
+        ``hoist.velocity``."""
+        from ..autodriller import MEASUREMENTS as AUTODRILLER_INPUTS, OUTPUT
+        return self._add(PythonComponent(name, autodriller, AUTODRILLER_INPUTS, OUTPUT))
+
     def _resolve(self, qualified: str, kind: str) -> Tuple[str, str]:
         comp, var = _split(qualified)
         if comp not in self.components:
@@ -104,6 +111,14 @@ class System:
         self.connect(f"{string}.topdrive.speed", f"{controller}.measured.speed")
         self.connect(f"{string}.topdrive.torque", f"{controller}.measured.torque")
         self.connect(f"{controller}.motor_torque", f"{string}.topdrive.motor_torque")
+
+    def connect_autodriller(self, string: str, autodriller: str) -> None:
+        """The standard string ↔ autodriller wiring (DrillString with axial.enabled 1, axial.top_mode 0):
+        hook.load, topdrive.torque, bit.depth, bit.weight → measured.*, hoist.velocity → hoist.velocity."""
+        from ..autodriller import OUTPUT, STRING_OUTPUTS
+        for measured, source in STRING_OUTPUTS.items():
+            self.connect(f"{string}.{source}", f"{autodriller}.{measured}")
+        self.connect(f"{autodriller}.{OUTPUT}", f"{string}.{OUTPUT}")
 
     def set_input(self, destination: str, value) -> None:
         """Drives input ``destination`` from a constant, ``(times, values)`` or a function of time."""

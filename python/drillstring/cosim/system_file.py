@@ -5,12 +5,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Dict, Mapping, Tuple, Type, Union
 
+from ..autodriller import AutoDriller
 from ..tomlfile import check_keys, read_toml
 from .master import CosimResult, System
 
 __all__ = ["load_system", "run_system"]
 
-TABLES = ("simulation", "fmu", "controller", "connection", "inputs", "topdrive_loop")
+TABLES = ("simulation", "fmu", "controller", "connection", "inputs", "topdrive_loop", "autodriller_loop")
 SIMULATION_KEYS = ("stop_time", "step", "start_time", "algorithm", "order", "record", "output")
 FMU_KEYS = ("name", "path", "model", "fmi_version", "start_values", "logging")
 CONTROLLER_KEYS = ("name", "type", "for_string", "parameters")
@@ -39,6 +40,16 @@ def load_system(path: Union[str, Path]) -> Tuple[System, Dict[str, Any]]:
         type = "ZTorque"                  # StiffPI, SoftTorque, ZTorque
         for_string = "string"             # tune from that FMU's start values (impedance, inertia, f_c)
         parameters = { highpass_frequency = 0.05 }
+
+        [[controller]]                    # the autodriller run in Python
+        name = "driller"
+        type = "AutoDriller"
+        for_string = "string"             # gains from that FMU's start values (axial stiffness, delays)
+        parameters = { torque_limit = 8000.0 }
+
+        [[autodriller_loop]]              # hook.load, topdrive.torque, bit.depth, bit.weight → driller,
+        string = "string"                 # driller.hoist.velocity → string.hoist.velocity
+        autodriller = "driller"
 
         [[connection]]
         from = "string.topdrive.speed"
@@ -75,7 +86,8 @@ def _system_from_dict(doc: Mapping[str, Any], path: Path) -> Tuple[System, Dict[
         p = path.parent / f["path"] if "path" in f else dfmu.packaged_fmu(f.get("fmi_version", 2), f["model"])
         system.add_fmu(f["name"], p, f.get("start_values", {}), logging_on=bool(f.get("logging", False)))
         starts[f["name"]] = dict(f.get("start_values", {}))
-    classes: Dict[str, Type[C.Controller]] = {"StiffPI": C.StiffPI, "SoftTorque": C.SoftTorque, "ZTorque": C.ZTorque}
+    classes: Dict[str, Type[Any]] = {"StiffPI": C.StiffPI, "SoftTorque": C.SoftTorque, "ZTorque": C.ZTorque,
+                                     "AutoDriller": AutoDriller}
     for i, c in enumerate(doc.get("controller", [])):
         where = f"controller[{i}]"
         check_keys(c, CONTROLLER_KEYS, f"{where}.")
@@ -91,9 +103,18 @@ def _system_from_dict(doc: Mapping[str, Any], path: Path) -> Tuple[System, Dict[
             ctrl = cls.for_string(params, **kw)
         else:
             ctrl = cls(**kw)
-        system.add_controller(c["name"], ctrl)
-    for loop in doc.get("topdrive_loop", []):
+        if cls is AutoDriller:
+            system.add_autodriller(c["name"], ctrl)
+        else:
+            system.add_controller(c["name"], ctrl)
+    for i, loop in enumerate(doc.get("topdrive_loop", [])):
+        check_keys(loop, ("string", "controller"), f"topdrive_loop[{i}].")
         system.connect_topdrive(loop["string"], loop["controller"])
+    for i, loop in enumerate(doc.get("autodriller_loop", [])):
+        check_keys(loop, ("string", "autodriller"), f"autodriller_loop[{i}].")
+        if set(loop) != {"string", "autodriller"}:
+            raise ValueError(f"autodriller_loop[{i}]: needs 'string' and 'autodriller'")
+        system.connect_autodriller(loop["string"], loop["autodriller"])
     for i, conn in enumerate(doc.get("connection", [])):
         check_keys(conn, ("from", "to"), f"connection[{i}].")
         if set(conn) != {"from", "to"}:
