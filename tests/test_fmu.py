@@ -243,7 +243,8 @@ def test_model_description_is_the_variable_table(unpacked, version):
 def test_both_versions_share_the_token_and_the_api_exports_both(unpacked, fmu_files, tmp_path):
     assert unpacked[2][1].guid == unpacked[3][1].guid
     assert set(dfmu.available()) == {("DrillString", 2), ("DrillString", 3), ("TopDriveController", 2),
-                                     ("TopDriveController", 3), ("WobController", 2), ("WobController", 3)}
+                                     ("TopDriveController", 3), ("WobController", 2), ("WobController", 3),
+                                     ("AutoDriller", 2), ("AutoDriller", 3)}
     assert "<fmiModelDescription" in dfmu.model_description(3)
     target = dfmu.export(tmp_path, fmi_version=3)  # a directory: <dir>/DrillString.fmu
     assert target == tmp_path / "DrillString.fmu"

@@ -17,6 +17,7 @@ PARAMETERS = {
     "DrillString": {},
     "TopDriveController": {},
     "WobController": {"wob.gain": 2000.0},
+    "AutoDriller": {"autodriller.sample_period": 0.001},
 }
 STEP = 0.0037  # s: not a multiple of the DrillString's internal step, so its outputs are interpolated
 STEPS = 8
