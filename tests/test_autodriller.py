@@ -69,13 +69,13 @@ def test_steady_drilling_holds_the_wob_and_drills_at_the_bit_laws_steady_rate(wo
 
 
 def test_steady_drilling_with_little_axial_drag_holds_the_surface_wob_within_2_percent():
-    params = {**STEADY, "damping.axial_viscous": 0.1}
+    params = {**STEADY, "damping.axial_viscous": 0.2}  # (0.1 is too little: the axial loop then cycles)
     ad = AutoDriller.for_string(params, filter_time=1.0)
     res = drill(params, ad, 150.0, weight_on_bit=12e3)
     r = window(res, 130.0)
     assert r["bit.weight"].mean() == pytest.approx(12e3, rel=0.02)
     assert r["bit.rate_of_penetration"].mean() == pytest.approx(
-        steady_rop(params, r["bit.weight"].mean(), r["bit.speed"].mean()), rel=2e-3)
+        steady_rop(params, r["bit.weight"].mean(), r["bit.speed"].mean()), rel=1e-4)
     assert ad.off_bottom_hook_load == res["hook.load"][0]  # taken at the first sample: hanging, bit touching
 
 
@@ -202,7 +202,8 @@ def test_bad_parameters_and_measurements_are_value_errors_naming_them():
     for kw, message in (({"sample_period": 0.0}, r"autodriller\.sample_period: must be in \(0, 3600\], got 0"),
                         ({"mode": 2}, r"autodriller\.mode: must be in \[0, 1\], got 2"),
                         ({"mode": "drill"}, r"autodriller\.mode: must be 0, 1, 'WOB' or 'ROP'"),
-                        ({"wob_ki": -1.0}, r"autodriller\.wob_ki: must be in \(0, 1\], got -1"),
+                        ({"wob_ki": -1.0}, r"autodriller\.wob_ki: must be in \[0, 1\], got -1"),
+                        ({"rop_kp": 0.0}, r"autodriller\.rop_kp: must be in \(0, 100\], got 0"),
                         ({"torque_limit": math.nan}, r"autodriller\.torque_limit: must be finite"),
                         ({"min_velocity": 0.05}, r"autodriller\.min_velocity: must be at most autodriller\.max_vel"),
                         ({"wob_source": 0.5}, r"autodriller\.wob_source: must be an integer"),

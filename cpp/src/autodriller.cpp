@@ -67,17 +67,15 @@ const AutoDrillerVariable kAutoDrillerTable[] = {
            &AP::sample_period, 0.0, 3600.0, false),
     V::par("autodriller.filter_time", "s", "Time constant of the first-order low-pass on WOB, ROP and torque, 0 = none",
            &AP::filter_time, 0.0, 3600.0),
-    V::par("autodriller.wob_kp", "m/N.s", "Proportional gain of the WOB loop (about 2/(k tau_c), k the axial stiffness)",
-           &AP::wob_kp, 0.0, 1.0),
-    V::par("autodriller.wob_ki", "m/N.s2", "Integral gain of the WOB loop (about 1/(k tau_c^2)), > 0", &AP::wob_ki,
-           0.0, 1.0, false),
-    V::par("autodriller.rop_kp", "1", "Proportional gain of the ROP loop", &AP::rop_kp, 0.0, 100.0),
-    V::par("autodriller.rop_ki", "1/s", "Integral gain of the ROP loop (about 1/tau_c), > 0", &AP::rop_ki, 0.0, 1e3,
-           false),
-    V::par("autodriller.torque_kp", "m/N.m.s", "Proportional gain of the torque limiter (about wob_kp 2 zeta/a)",
-           &AP::torque_kp, 0.0, 1.0),
-    V::par("autodriller.torque_ki", "m/N.m.s2", "Integral gain of the torque limiter, > 0", &AP::torque_ki, 0.0, 1.0,
-           false),
+    V::par("autodriller.wob_kp", "m/N.s", "Proportional gain of the WOB loop, > 0 (about 1/(k tau_c), k the axial stiffness)",
+           &AP::wob_kp, 0.0, 1.0, false),
+    V::par("autodriller.wob_ki", "m/N.s2", "Integral gain of the WOB loop (wob_kp over the integral time), 0 = none",
+           &AP::wob_ki, 0.0, 1.0),
+    V::par("autodriller.rop_kp", "1", "Proportional gain of the ROP loop, > 0", &AP::rop_kp, 0.0, 100.0, false),
+    V::par("autodriller.rop_ki", "1/s", "Integral gain of the ROP loop, 0 = none", &AP::rop_ki, 0.0, 1e3),
+    V::par("autodriller.torque_kp", "m/N.m.s", "Proportional gain of the torque limiter, > 0 (about wob_kp 2 zeta/a)",
+           &AP::torque_kp, 0.0, 1.0, false),
+    V::par("autodriller.torque_ki", "m/N.m.s2", "Integral gain of the torque limiter, 0 = none", &AP::torque_ki, 0.0, 1.0),
     V::par("autodriller.max_velocity", "m/s", "Largest block velocity (downward)", &AP::max_velocity, 0.0, 10.0, false),
     V::par("autodriller.min_velocity", "m/s", "Smallest block velocity; negative lets the block pull up",
            &AP::min_velocity, -10.0, 10.0),
@@ -123,7 +121,7 @@ bool AutoDrillerState::operator==(const AutoDrillerState& o) const {
     return start_time == o.start_time && samples == o.samples && started == o.started && last_call == o.last_call &&
            output == o.output && off_bottom_hook_load == o.off_bottom_hook_load && last_depth == o.last_depth &&
            weight_on_bit == o.weight_on_bit && rate_of_penetration == o.rate_of_penetration && torque == o.torque &&
-           error_wob == o.error_wob && error_rop == o.error_rop && error_torque == o.error_torque && loop == o.loop;
+           reset_wob == o.reset_wob && reset_rop == o.reset_rop && reset_torque == o.reset_torque && loop == o.loop;
 }
 
 AutoDriller::AutoDriller(const AutoDrillerParameters& p, double start_time) : params_(p) {
@@ -194,11 +192,6 @@ void AutoDriller::sample(const AutoDrillerInputs& in) {
     const double e_wob = in.setpoint_weight_on_bit - s.weight_on_bit;
     const double e_rop = in.setpoint_rate_of_penetration - s.rate_of_penetration;
     const double e_torque = p.torque_limit - s.torque;
-    // The first sample has no previous error: no proportional kick.
-    const double d_wob = first ? 0.0 : e_wob - s.error_wob;
-    const double d_rop = first ? 0.0 : e_rop - s.error_rop;
-    const double d_torque = first ? 0.0 : e_torque - s.error_torque;
-    s.error_wob = e_wob, s.error_rop = e_rop, s.error_torque = e_torque;
 
     const double v_prev = s.output;
     const bool wob_mode = is_mode(p, AutoDrillerMode::WeightOnBit);
@@ -207,11 +200,10 @@ void AutoDriller::sample(const AutoDrillerInputs& in) {
     const auto propose = [&](bool active, AutoDrillerLoop which, double u) {
         if (active && u < v) v = u, loop = which;
     };
-    propose(wob_mode || in.setpoint_weight_on_bit > 0.0, AutoDrillerLoop::WeightOnBit,
-            v_prev + p.wob_kp * d_wob + p.wob_ki * T * e_wob);
+    propose(wob_mode || in.setpoint_weight_on_bit > 0.0, AutoDrillerLoop::WeightOnBit, p.wob_kp * e_wob + s.reset_wob);
     propose(!wob_mode || in.setpoint_rate_of_penetration > 0.0, AutoDrillerLoop::RateOfPenetration,
-            v_prev + p.rop_kp * d_rop + p.rop_ki * T * e_rop);
-    propose(p.torque_limit > 0.0, AutoDrillerLoop::Torque, v_prev + p.torque_kp * d_torque + p.torque_ki * T * e_torque);
+            p.rop_kp * e_rop + s.reset_rop);
+    propose(p.torque_limit > 0.0, AutoDrillerLoop::Torque, p.torque_kp * e_torque + s.reset_torque);
     v = std::clamp(v, p.min_velocity, p.max_velocity);
     if (p.max_acceleration > 0.0) {
         const double dv = p.max_acceleration * T;
@@ -219,11 +211,19 @@ void AutoDriller::sample(const AutoDrillerInputs& in) {
     }
     s.output = v;
     s.loop = static_cast<int>(loop);
+    // Every loop's reset follows the applied velocity through the lag of its integral time K_p/K_i.
+    const auto follow = [&](double& reset, double kp, double ki) {
+        const double lag = ki > 0.0 ? std::exp(-T * ki / kp) : 1.0;
+        reset = v + (reset - v) * lag;
+    };
+    follow(s.reset_wob, p.wob_kp, p.wob_ki);
+    follow(s.reset_rop, p.rop_kp, p.rop_ki);
+    follow(s.reset_torque, p.torque_kp, p.torque_ki);
 }
 
 void AutoDriller::set_state(const AutoDrillerState& s) {
     for (double x : {s.start_time, s.last_call, s.output, s.off_bottom_hook_load, s.last_depth, s.weight_on_bit,
-                     s.rate_of_penetration, s.torque, s.error_wob, s.error_rop, s.error_torque})
+                     s.rate_of_penetration, s.torque, s.reset_wob, s.reset_rop, s.reset_torque})
         if (!std::isfinite(x)) throw StateError("the autodriller state has a non-finite value");
     if (s.samples < 0) throw StateError("the autodriller state has a negative sample count");
     if (s.loop < static_cast<int>(AutoDrillerLoop::None) || s.loop > static_cast<int>(AutoDrillerLoop::Torque))
@@ -252,7 +252,7 @@ std::vector<std::uint8_t> serialize(const AutoDrillerState& s) {
     w.u64(static_cast<std::uint64_t>(s.samples));
     w.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(s.loop)));
     for (double x : {s.start_time, s.last_call, s.output, s.off_bottom_hook_load, s.last_depth, s.weight_on_bit,
-                     s.rate_of_penetration, s.torque, s.error_wob, s.error_rop, s.error_torque})
+                     s.rate_of_penetration, s.torque, s.reset_wob, s.reset_rop, s.reset_torque})
         w.f64(x);
     return std::move(w.out);
 }
@@ -274,7 +274,7 @@ AutoDrillerState deserialize_autodriller_state(const std::uint8_t* data, std::si
         throw StateError("serialized autodriller state: unknown loop");
     s.loop = static_cast<int>(loop);
     for (double* x : {&s.start_time, &s.last_call, &s.output, &s.off_bottom_hook_load, &s.last_depth, &s.weight_on_bit,
-                      &s.rate_of_penetration, &s.torque, &s.error_wob, &s.error_rop, &s.error_torque})
+                      &s.rate_of_penetration, &s.torque, &s.reset_wob, &s.reset_rop, &s.reset_torque})
         *x = r.f64();
     if (r.left != 0) throw StateError("the serialized autodriller state has trailing bytes");
     return s;

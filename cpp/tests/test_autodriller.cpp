@@ -35,51 +35,71 @@ AutoDrillerInputs at(double wob_sp, double hook, double torque = 0.0, double dep
 }
 }  // namespace
 
-TEST(autodriller_wob_loop_is_a_velocity_form_pi_on_the_start_time_grid) {
+TEST(autodriller_wob_loop_is_a_pi_with_reset_feedback_on_the_start_time_grid) {
     AutoDriller a(plain(), 1.0);
     CHECK(a.output() == 0.0);
-    // First sample at t0 = 1: H_off = 1e6 taken from it, W = 0, e = 1e4: v = Ki·T·e (no proportional kick).
+    const double lag = std::exp(-0.5 * 1e-7 / 1e-6);  // e^{−T/T_i}, T_i = K_p/K_i = 10 s
+    // First sample at t0 = 1: H_off = 1e6 taken from it, W = 0, e = 1e4: v = K_p·e + R, R = 0.
     const double v0 = a.step(1.0, at(1e4, 1e6));
     CHECK(a.state().off_bottom_hook_load == 1e6);
-    CHECK(v0 == 1e-7 * 0.5 * 1e4);
+    CHECK(v0 == 1e-6 * 1e4);
+    double reset = v0 + (0.0 - v0) * lag;
+    CHECK(a.state().reset_wob == reset);
     CHECK(a.step(1.3, at(1e4, 0.0)) == v0);  // between instants: held
-    // t = 1.5: W = 1e6 − 995e3 = 5e3, e = 5e3, Δe = −5e3.
+    // t = 1.5: W = 1e6 − 995e3 = 5e3, e = 5e3.
     const double v1 = a.step(1.5, at(1e4, 995e3));
-    CHECK(v1 == v0 + 1e-6 * (5e3 - 1e4) + 1e-7 * 0.5 * 5e3);
+    CHECK(v1 == 1e-6 * 5e3 + reset);
+    reset = v1 + (reset - v1) * lag;
     CHECK(a.state().loop == static_cast<int>(AutoDrillerLoop::WeightOnBit));
     // t = 2.7: instants 2.0 and 2.5 due, each with the same inputs.
-    const double v2 = v1 + 1e-7 * 0.5 * 5e3;
-    CHECK(a.step(2.7, at(1e4, 995e3)) == v2 + 1e-7 * 0.5 * 5e3);
+    const double v2 = 1e-6 * 5e3 + reset;
+    reset = v2 + (reset - v2) * lag;
+    CHECK(a.step(2.7, at(1e4, 995e3)) == 1e-6 * 5e3 + reset);
     CHECK(a.state().samples == 4);
+    // Alone and unlimited the loop is a PI: at a constant error the velocity grows by K_p(1 − lag)·e per
+    // sample once the reset has caught up (here e = 5e3: the ramp of an integral gain ≈ K_i).
+    AutoDriller r(plain());
+    double prev = r.step(0.0, at(5e3, 0.0)), step = 0.0;
+    for (int k = 1; k < 400; ++k) {
+        const double v = r.step(0.5 * k, at(5e3, 0.0));
+        step = v - prev;
+        prev = v;
+    }
+    CHECK(std::fabs(step - 1e-6 * (1.0 - lag) * 5e3) < 1e-12);
 }
 
 TEST(autodriller_most_restrictive_loop_wins_then_the_limits) {
     AutoDrillerParameters p = plain();
     p.torque_limit = 5e3;
     AutoDriller a(p);
-    a.step(0.0, at(1e4, 1e6, 4e3));  // WOB and torque loops both propose 5e-4: a tie keeps the first, WOB
+    a.step(0.0, at(1e4, 1e6, 4e3));  // WOB and torque loops both propose 0.01: a tie keeps the first, WOB
+    CHECK(a.state().loop == static_cast<int>(AutoDrillerLoop::WeightOnBit));
     a.step(0.5, at(1e4, 1e6, 6e3));  // torque over the limit: the torque loop wins and slows the block
     CHECK(a.state().loop == static_cast<int>(AutoDrillerLoop::Torque));
-    CHECK(a.output() < 5e-4);
+    CHECK(a.output() < 0.0);
+    // A loop far from its limit proposes far above the applied velocity: noise on it is not selected.
+    a.step(1.0, at(1e4, 1e6, 1e3));
+    CHECK(a.state().loop == static_cast<int>(AutoDrillerLoop::WeightOnBit));
     // ROP mode with the WOB set-point as a limit: 0 disables it.
     p = plain();
     p.mode = static_cast<int>(AutoDrillerMode::RateOfPenetration);
-    p.rop_kp = 0.0;
-    p.rop_ki = 1.0;
+    p.rop_kp = 1.0;
+    p.rop_ki = 0.0;
     AutoDriller r(p);
     AutoDrillerInputs in = at(0.0, 1e6);
     in.setpoint_rate_of_penetration = 0.01;
-    CHECK(r.step(0.0, in) == 0.5 * 0.01);
+    CHECK(r.step(0.0, in) == 0.01);
     CHECK(r.state().loop == static_cast<int>(AutoDrillerLoop::RateOfPenetration));
-    // velocity and rate limits, and no windup: the loop continues from the velocity applied
+    // velocity and rate limits, and no windup: the reset follows the velocity applied
     p = plain();
     p.max_velocity = 1e-3;
     p.max_acceleration = 1e-3;  // 5e-4 per sample
     AutoDriller l(p);
-    CHECK(l.step(0.0, at(1e5, 1e6)) == 5e-4);   // the loop asks 5e-3: rate limit
+    CHECK(l.step(0.0, at(1e5, 1e6)) == 5e-4);   // the loop asks 0.1: rate limit
     CHECK(l.step(0.5, at(1e5, 1e6)) == 1e-3);   // velocity limit
     CHECK(l.step(1.0, at(1e5, 1e6)) == 1e-3);
-    // set-point reached: the proposal is 1e-3 + Ki·T·0 + Kp·(0 − 1e5) = 1e-3 − 0.1 → −0.1, rate limited
+    CHECK(l.state().reset_wob < 1e-3);          // not wound up beyond the velocity applied
+    // set-point reached: the proposal is the reset (< 5e-4), the rate limit holds the block at 5e-4
     CHECK(std::fabs(l.step(1.5, at(1e5, 9e5)) - 5e-4) < 1e-18);
 }
 
@@ -91,8 +111,8 @@ TEST(autodriller_parameters_are_checked_naming_them_and_their_range) {
     p.mode = 2;
     CHECK_THROWS_NAMING(AutoDriller{p}, ParameterError, "autodriller.mode: must be in [0, 1], got 2");
     p = AutoDrillerParameters{};
-    p.wob_ki = 0.0;
-    CHECK_THROWS_NAMING(AutoDriller{p}, ParameterError, "autodriller.wob_ki: must be in (0, 1]");
+    p.wob_kp = 0.0;
+    CHECK_THROWS_NAMING(AutoDriller{p}, ParameterError, "autodriller.wob_kp: must be in (0, 1]");
     p = AutoDrillerParameters{};
     p.min_velocity = 0.5;
     CHECK_THROWS_NAMING(AutoDriller{p}, ParameterError, "autodriller.min_velocity: must be at most");

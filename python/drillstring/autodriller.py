@@ -9,10 +9,12 @@ Every sample period the autodriller measures
 - the ROP as the bit depth difference over the sample period; and the surface torque;
 
 low-pass filters them (``autodriller.filter_time``) and lets each active loop propose a block velocity
-from the velocity applied at the previous sample (velocity-form PI). The most restrictive proposal wins
-(the WOB loop in mode 0, the ROP loop in mode 1, the other set-point as a limit when it is > 0, the
-torque limiter when ``autodriller.torque_limit`` > 0), then the velocity limits and the rate limit apply.
-Loops integrate from the velocity actually applied: no windup.
+``K_p·e + R``, a PI whose reset ``R`` is the velocity actually applied, lagged by the loop's integral time
+``K_p/K_i`` (external reset feedback). The most restrictive proposal wins (the WOB loop in mode 0, the
+ROP loop in mode 1, the other set-point as a limit when it is > 0, the torque limiter when
+``autodriller.torque_limit`` > 0), then the velocity limits and the rate limit apply. No loop winds up,
+and a loop far from its limit proposes far above the applied velocity, so the noise of its measurement is
+not selected.
 
 :meth:`AutoDriller.for_string` tunes the gains from the string's axial stiffness ``k = EA/L`` and the
 loop's delays (the axial round trip ``2L/c_a``, the bit's blade delay ``t_N = 2π/(N·ω)``, the sample

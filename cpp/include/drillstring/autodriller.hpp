@@ -17,16 +17,18 @@
 // (T_f = autodriller.filter_time, 0 = none), started on the first sample's value.
 //
 // Loops ("limiters"). Each active loop i has an error e_i (positive: the block may go faster) and
-// proposes a block velocity in velocity (incremental) form from the velocity applied at the previous
-// sample:
-//   u_i = v_{n−1} + K_p,i·(e_i,n − e_i,n−1) + K_i,i·T·e_i,n
+// proposes a block velocity, a PI in the form with external reset feedback:
+//   u_i = K_p,i·e_i + R_i,   R_i ← v + (R_i − v)·e^{−T/T_i},  T_i = K_p,i/K_i,i (K_i,i = 0: R_i fixed)
 //   WOB loop     e = W_sp − W   active in mode 0 (WOB), and in mode 1 when W_sp > 0 (a WOB limit)
 //   ROP loop     e = V_sp − V   active in mode 1 (ROP), and in mode 0 when V_sp > 0 (an ROP limit)
 //   torque loop  e = τ_max − τ  active when autodriller.torque_limit τ_max > 0
 // The most restrictive wins: v = min_i u_i, then the velocity limits v_min ≤ v ≤ v_max and the rate
-// limit |v − v_{n−1}| ≤ a_max·T (a_max = autodriller.max_acceleration, 0 = none). Anti-windup: every
-// loop integrates from the velocity actually applied, so a loop that is not selected or is held by a
-// limit stores nothing (this is back-calculation with exact tracking) and takes over without a bump.
+// limit |v − v_{n−1}| ≤ a_max·T (a_max = autodriller.max_acceleration, 0 = none). The reset R_i of every
+// loop follows the velocity v actually applied through a lag of its integral time: alone and unlimited
+// each loop is the PI K_p + K_p(1 − e^{−T/T_i})/(z − 1) ≈ K_p + K_i·T/(z − 1); a loop that is limited or
+// not selected cannot wind up (its reset is the applied velocity, lagged), and it proposes v + K_p·e,
+// well above v while its error is large: a loop far from its set-point is not selected because of the
+// noise of its measurement (an incremental form would select every downward swing of it and drift).
 // In steady state the winning loop has e = 0: the WOB (or ROP, or torque) is at its set-point.
 //
 // Tuning (docs/controllers.md; drillstring.autodriller.tuning_for_string computes it). The block drives
@@ -68,7 +70,7 @@ struct AutoDrillerParameters {
     double filter_time = 5.0;           // T_f [s] of the measurement low-pass, 0 = none
     // Gains: the rules below for the default string (2.5 km, k ≈ 3.1e5 N/m) and bit at 30 RPM
     // (K_b ≈ 7.8e6 N·s/m, τ_b ≈ 25 s) with τ_c = 10·T_f = 50 s.
-    double wob_kp = 6.5e-8;             // K_p,WOB [m/(N·s)]
+    double wob_kp = 6.5e-8;             // K_p,WOB [m/(N·s)], > 0 (each K_p > 0: it sets the loop's T_i)
     double wob_ki = 2.6e-9;             // K_i,WOB [m/(N·s²)]
     double rop_kp = 0.5;                // K_p,ROP [1]
     double rop_ki = 0.02;               // K_i,ROP [1/s]
@@ -104,7 +106,7 @@ struct AutoDrillerState {
     double weight_on_bit = 0.0;         // filtered W
     double rate_of_penetration = 0.0;   // filtered V
     double torque = 0.0;                // filtered τ
-    double error_wob = 0.0, error_rop = 0.0, error_torque = 0.0;  // errors of the last sample
+    double reset_wob = 0.0, reset_rop = 0.0, reset_torque = 0.0;  // R_i of the loops
     int loop = static_cast<int>(AutoDrillerLoop::None);          // the loop that won the last sample
     bool operator==(const AutoDrillerState& o) const;
     bool operator!=(const AutoDrillerState& o) const { return !(*this == o); }
