@@ -88,7 +88,8 @@ def test_cli_exports_the_autodriller(tmp_path):
 # --- the controller sample by sample ------------------------------------------------------------------------
 def measurements(k):
     return {"setpoint.weight_on_bit": 4e4, "setpoint.rate_of_penetration": 0.0,
-            "measured.hook_load": 1e6 - 3e4 * (1.0 + math.sin(0.05 * k)), "measured.torque": 5e3 + 1e3 * math.cos(0.1 * k),
+            "measured.hook_load": 1e6 - 3e4 * (1.0 + math.sin(0.05 * k)),
+            "measured.torque": 5e3 + 1e3 * math.cos(0.1 * k),
             "measured.bit_depth": 1e-3 * k, "measured.weight_on_bit": 0.0}
 
 

@@ -500,5 +500,5 @@ def closed_loop(controller, parameters: Optional[dict] = None, *, t_end: float, 
     return ClosedLoopResult(times, data, dt, _time.perf_counter() - start)
 
 
-__all__ = ["AutoDriller", "CallableController", "ClosedLoopResult", "Controller", "MEASUREMENTS", "SoftTorque", "StiffPI",
-           "ZTorque", "as_controller", "closed_loop", "controller_variables", "from_parameters", "schedule"]
+__all__ = ["AutoDriller", "CallableController", "ClosedLoopResult", "Controller", "MEASUREMENTS", "SoftTorque",
+           "StiffPI", "ZTorque", "as_controller", "closed_loop", "controller_variables", "from_parameters", "schedule"]

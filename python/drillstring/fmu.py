@@ -14,12 +14,12 @@ in fmpy, the Open Simulation Platform (libcosim) or any other FMI importer::
 or from the command line: ``drillstring fmu export --fmi-version 2 --output DrillString.fmu``.
 See docs/fmu.md for the variables, the time semantics, the state and the case-file parameter.
 
-Two more models over the same glue: ``model="TopDriveController"`` (the top-drive controllers of
+More models over the same glue: ``model="TopDriveController"`` (the top-drive controllers of
 :mod:`drillstring.controllers`) and ``model="WobController"`` (the WOB law of seed 002,
 ``W = wob.gain·|measured.bit_speed| + wob.floor``, :class:`drillstring.reduced.WOBLaw`; see
-docs/controllers.md); :func:`wob_start_values` gives the start values that make it a given ``WOBLaw``; ``model="AutoDriller"``
-(the hoist controller of :class:`drillstring.controllers.AutoDriller`, whose ``fmu_start_values()`` are its
-start values).
+docs/controllers.md); :func:`wob_start_values` gives the start values that make it a given ``WOBLaw``;
+``model="AutoDriller"`` (the hoist controller of :class:`drillstring.controllers.AutoDriller`, whose
+``fmu_start_values()`` are its start values).
 """
 
 from __future__ import annotations
