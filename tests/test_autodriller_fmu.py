@@ -228,3 +228,46 @@ def test_example_system_file_loads_and_its_first_minute_closes_both_loops():
     assert 0.5 * 50e3 < res["string.bit.weight"][late].mean() < 2.0 * 50e3
     assert res["driller.hoist.velocity"].max() > 0.0
     assert abs(res["string.topdrive.speed"][late].mean() - math.pi) < 0.05 * math.pi
+
+
+def test_system_file_with_a_python_autodriller_equals_the_packaged_fmu(tmp_path):
+    start = ", ".join(f'"{k}" = {v!r}' for k, v in STRING.items())
+
+    def write(name, driller):
+        path = tmp_path / f"{name}.toml"
+        path.write_text(f"""
+[simulation]
+stop_time = 20.0
+step = 0.02
+order = ["driller", "string"]
+record = ["string.bit.weight", "driller.hoist.velocity"]
+
+[[fmu]]
+name = "string"
+model = "DrillString"
+start_values = {{ {start} }}
+
+{driller}
+
+[[autodriller_loop]]
+string = "string"
+autodriller = "driller"
+
+[inputs]
+"string.topdrive.speed_command" = 3.141592653589793
+"driller.setpoint.weight_on_bit" = 50000.0
+""")
+        return path
+
+    python = write("python",
+                   '[[controller]]\nname = "driller"\ntype = "AutoDriller"\nparameters = { torque_limit = 6000.0 }')
+    packaged = write("packaged", '[[fmu]]\nname = "driller"\nmodel = "AutoDriller"\n'
+                     'start_values = { "autodriller.torque_limit" = 6000.0 }')
+    a, b = cosim.run_system(python), cosim.run_system(packaged)
+    for name in ("string.bit.weight", "driller.hoist.velocity"):
+        np.testing.assert_array_equal(a[name], b[name])
+    assert b["driller.hoist.velocity"].max() > 0.0
+    bad = write("bad",
+                '[[controller]]\nname = "driller"\ntype = "AutoDriller"\nparameters = { sample_period = -1.0 }')
+    with pytest.raises(ValueError, match=r"autodriller\.sample_period: must be in \(0, 3600\]"):
+        cosim.load_system(bad)
