@@ -10,19 +10,26 @@ from __future__ import annotations
 import ctypes
 import math
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Mapping, NamedTuple, Optional, Sequence, Tuple, Union
+
+import numpy as np
 
 from ..controllers import MEASUREMENTS, as_controller
+from .types import DTYPES, FLOAT_TYPES, INTEGER_RANGES, Shape, coerce
 
-__all__ = ["Component", "CosimError", "FMUComponent", "PythonComponent"]
+__all__ = ["Component", "CosimError", "FMUComponent", "PythonComponent", "Termination"]
 
 
 class CosimError(RuntimeError):
-    """A component failed: ``component``, ``call``, ``time``, ``status`` and the FMU's ``messages``."""
+    """A component failed: ``component``, ``call``, ``time``, ``status`` and the FMU's ``messages``.
+
+    Raised by :meth:`System.simulate`, it carries the rows computed before the failure in ``result`` (a
+    :class:`~drillstring.cosim.CosimResult`, ``None`` when it failed before the first point)."""
 
     def __init__(self, component: str, call: str, time: float, status: str, messages: Sequence[str] = ()):
         self.component, self.call, self.time, self.status = component, call, time, status
         self.messages = list(messages)
+        self.result: Any = None
         text = f"{component}: {call} returned {status} at t = {time:.9g} s"
         if self.messages:
             text += ": " + " | ".join(self.messages[-5:])
@@ -30,12 +37,20 @@ class CosimError(RuntimeError):
         super().__init__(text)
 
 
+class Termination(NamedTuple):
+    """A component asked to end the run during a step: ``time`` it reached, and why (``reason``)."""
+
+    time: float
+    reason: str
+
 
 class Component:
-    """What the master needs of a component: its variables, and the life cycle ``instantiate`` →
-    ``set``/``get``/``do_step`` … → ``terminate`` (an FMU's, or a Python controller's)."""
+    """What the master needs of a component: its variables and their types, and the life cycle
+    ``instantiate`` → ``set``/``get``/``do_step`` … → ``terminate`` (an FMU's, or a Python controller's)."""
 
     name: str
+    fmi_version = 3  # the integer ranges of an Enumeration (Int64 in FMI 3)
+    can_change_step = True  # canHandleVariableCommunicationStepSize
 
     def variable_names(self) -> List[str]:
         raise NotImplementedError
@@ -46,6 +61,10 @@ class Component:
     def outputs(self) -> List[str]:
         raise NotImplementedError
 
+    def variable_type(self, name: str) -> Tuple[str, Shape]:
+        """The FMI type name and the array shape (``()`` for a scalar) of variable ``name``."""
+        raise NotImplementedError
+
     def instantiate(self, start_time: float, stop_time: Optional[float]) -> None:
         raise NotImplementedError
 
@@ -53,16 +72,36 @@ class Component:
         raise NotImplementedError
 
     def set(self, values: Mapping[str, Any], t: float) -> None:
+        """Sets variables to values already of their type (see :mod:`drillstring.cosim.types`)."""
         raise NotImplementedError
 
-    def get(self, names: Sequence[str], t: float) -> List[float]:
+    def get(self, names: Sequence[str], t: float) -> List[Any]:
         raise NotImplementedError
 
-    def do_step(self, t: float, h: float) -> None:
+    def do_step(self, t: float, h: float) -> Optional[Termination]:
+        """Steps from ``t`` over ``h``; a :class:`Termination` when the component asks to end the run."""
         raise NotImplementedError
 
     def terminate(self) -> None:
         raise NotImplementedError
+
+
+def _fmu_interface(name: str, path: Path, md: Any) -> Any:
+    """The Co-Simulation interface of an FMU, or ValueError saying why this master cannot run it."""
+    if md.coSimulation is None:
+        if getattr(md, "scheduledExecution", None) is not None:
+            raise ValueError(f"{name}: {path.name} has only FMI 3 Scheduled Execution (clocked partitions), "
+                             "which this fixed-step master does not support; it needs Co-Simulation")
+        raise ValueError(f"{name}: {path.name} has no Co-Simulation interface (Model Exchange only); "
+                         "this master runs Co-Simulation FMUs")
+    if md.coSimulation.needsExecutionTool:
+        raise ValueError(f"{name}: {path.name} needs its execution tool (needsExecutionTool = true), "
+                         "which this master cannot start")
+    return md.coSimulation
+
+
+# the fmpy getter/setter suffix of each type (Enumeration through its integer type)
+_ACCESSOR2 = {"Real": "Real", "Integer": "Integer", "Enumeration": "Integer", "Boolean": "Boolean", "String": "String"}
 
 
 class FMUComponent(Component):
@@ -77,16 +116,23 @@ class FMUComponent(Component):
         if not self.path.exists():
             raise ValueError(f"{name}: FMU file {self.path} does not exist")
         self.md = read_model_description(str(self.path))
-        if self.md.coSimulation is None:
-            raise ValueError(f"{name}: {self.path} has no Co-Simulation interface")
         self.version = int(self.md.fmiVersion.split(".")[0])
         if self.version not in (2, 3):
             raise ValueError(f"{name}: FMI {self.md.fmiVersion} is not supported (FMI 2.0 and 3.0 are)")
+        self.fmi_version = self.version
+        cs = _fmu_interface(name, self.path, self.md)
+        self.can_change_step = bool(cs.canHandleVariableCommunicationStepSize)
         self.vars = {v.name: v for v in self.md.modelVariables}
-        self.start_values = dict(start_values or {})
-        for key in self.start_values:
+        given = dict(start_values or {})
+        for key in given:
             if key not in self.vars:
                 raise ValueError(f"{name}: no variable '{key}' in {self.path.name}")
+        self._by_vr = {(v.type, v.valueReference): v for v in self.md.modelVariables}
+        # structural parameters first: they size the arrays the other start values must match
+        self.start_values: Dict[str, Any] = {}
+        for key in sorted(given, key=lambda k: self.vars[k].causality != "structuralParameter"):
+            t, shape = self.variable_type(key)
+            self.start_values[key] = coerce(given[key], t, shape, self.version, f"{name}.{key}")
         self.logging_on = logging_on
         self._unzipdir = extract(str(self.path))
         self.fmu: Any = None
@@ -101,6 +147,20 @@ class FMUComponent(Component):
     def outputs(self) -> List[str]:
         return [n for n, v in self.vars.items() if v.causality == "output"]
 
+    def variable_type(self, name: str) -> Tuple[str, Shape]:
+        v = self.vars[name]
+        shape = []
+        for d in getattr(v, "dimensions", None) or []:
+            if d.start is not None:
+                shape.append(int(d.start))
+            else:
+                size_var = d.variable if d.variable is not None else next(
+                    x for x in self.md.modelVariables if x.valueReference == d.valueReference
+                    and x.type in INTEGER_RANGES)
+                given = getattr(self, "start_values", {}).get(size_var.name)
+                shape.append(int(given if given is not None else size_var.start))
+        return v.type, tuple(shape)
+
     # logging
     def _log2(self, env: Any, instance_name: Any, status: Any, category: Any, message: bytes) -> None:
         self.messages.append(message.decode(errors="replace"))
@@ -113,9 +173,7 @@ class FMUComponent(Component):
         try:
             return fn(*args, **kwargs)
         except FMICallException as e:
-            names: Dict[Any, str] = {2: "Discard", 3: "Error", 4: "Fatal"}
-            status = names.get(getattr(e, "status", None), "an error")
-            raise CosimError(self.name, what, t, status, self.messages) from None
+            raise CosimError(self.name, what, t, _status_name(e), self.messages) from None
 
     def instantiate(self, start_time: float, stop_time: Optional[float]) -> None:
         from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
@@ -153,47 +211,77 @@ class FMUComponent(Component):
     def exit_initialization(self, t: float) -> None:
         self._call("exitInitializationMode", t, self.fmu.exitInitializationMode)
 
+    def _accessor(self, kind: str, type_: str) -> Any:
+        if self.version == 2:
+            suffix = _ACCESSOR2.get(type_)
+        else:
+            suffix = "Int64" if type_ == "Enumeration" else None if type_ == "Clock" else type_
+        if suffix is None:
+            raise ValueError(f"{self.name}: variables of type {type_} cannot be set or read by this master")
+        return getattr(self.fmu, kind + suffix)
+
     def set(self, values: Mapping[str, Any], t: float) -> None:
         for name, value in values.items():
             v = self.vars.get(name)
             if v is None:
                 raise ValueError(f"{self.name}: no variable '{name}'")
-            vr = [v.valueReference]
-            if v.type in ("Real", "Float64"):
-                fn = self.fmu.setReal if self.version == 2 else self.fmu.setFloat64
-                self._call(f"set {name} = {value!r}", t, fn, vr, [float(value)])
-            elif v.type in ("Integer", "Int32"):
-                fn = self.fmu.setInteger if self.version == 2 else self.fmu.setInt32
-                self._call(f"set {name} = {value!r}", t, fn, vr, [int(value)])
-            elif v.type == "Boolean":
-                self._call(f"set {name}", t, self.fmu.setBoolean, vr, [bool(value)])
-            elif v.type == "String":
-                self._call(f"set {name}", t, self.fmu.setString, vr, [str(value)])
-            else:
-                raise ValueError(f"{self.name}.{name}: type {v.type} is not supported by this master")
+            type_, shape = self.variable_type(name)
+            flat = list(np.asarray(value, dtype=object).ravel()) if shape else [value]
+            if type_ == "String":
+                flat = [str(x) for x in flat]
+            self._call(f"set {name} = {value!r}", t, self._accessor("set", type_), [v.valueReference], flat)
 
-    def get(self, names: Sequence[str], t: float) -> List[float]:
-        out = []
+    def get(self, names: Sequence[str], t: float) -> List[Any]:
+        out: List[Any] = []
         for name in names:
             v = self.vars[name]
-            if v.type in ("Real", "Float64"):
-                fn = self.fmu.getReal if self.version == 2 else self.fmu.getFloat64
-            elif v.type in ("Integer", "Int32"):
-                fn = self.fmu.getInteger if self.version == 2 else self.fmu.getInt32
-            elif v.type == "Boolean":
-                fn = self.fmu.getBoolean
+            type_, shape = self.variable_type(name)
+            fn = self._accessor("get", type_)
+            n = int(np.prod(shape)) if shape else 1
+            if self.version == 2:
+                raw = self._call(f"get {name}", t, fn, [v.valueReference])
             else:
-                raise ValueError(f"{self.name}.{name}: type {v.type} cannot be recorded or connected")
-            out.append(float(self._call(f"get {name}", t, fn, [v.valueReference])[0]))
+                raw = self._call(f"get {name}", t, fn, [v.valueReference], nValues=n)
+            vals = [_native(x, type_) for x in raw]
+            if shape:
+                arr = np.empty(n, dtype=DTYPES.get(type_, np.int64))
+                arr[:] = vals
+                out.append(arr.reshape(shape))
+            else:
+                out.append(vals[0])
         return out
 
-    def do_step(self, t: float, h: float) -> None:
+    def do_step(self, t: float, h: float) -> Optional[Termination]:
+        from fmpy.fmi1 import FMICallException
+        from fmpy.fmi2 import fmi2Discard, fmi2LastSuccessfulTime, fmi2Terminated
+
         if self.version == 2:
-            self._call("doStep", t, self.fmu.doStep, currentCommunicationPoint=t, communicationStepSize=h)
-        else:
-            r = self._call("doStep", t, self.fmu.doStep, currentCommunicationPoint=t, communicationStepSize=h)
-            if r is not None and len(r) >= 2 and r[1]:
-                raise CosimError(self.name, "doStep", t, "terminateSimulation", self.messages)
+            try:
+                self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            except FMICallException as e:
+                if getattr(e, "status", None) != fmi2Discard:
+                    raise CosimError(self.name, "doStep", t, _status_name(e), self.messages) from None
+                terminated = self._status(self.fmu.getBooleanStatus, fmi2Terminated, False)
+                reached = self._status(self.fmu.getRealStatus, fmi2LastSuccessfulTime, t)
+                if terminated:
+                    return Termination(reached, "fmi2Terminated (doStep returned Discard)")
+                raise CosimError(self.name, f"doStep (step {h:.9g} s)", t, "Discard",
+                                 self.messages + [f"last successful time {reached:.9g} s; the FMU did not ask "
+                                                  "to terminate (a smaller step may be accepted)"]) from None
+            return None
+        r = self._call("doStep", t, self.fmu.doStep, currentCommunicationPoint=t, communicationStepSize=h)
+        _event, terminate, early, last = r
+        if early and last < t + h:
+            return Termination(float(last), "earlyReturn" + (" and terminateSimulation" if terminate else ""))
+        if terminate:
+            return Termination(t + h, "terminateSimulation")
+        return None
+
+    def _status(self, fn: Any, kind: int, default: Any) -> Any:
+        try:
+            return fn(kind)
+        except Exception:
+            return default
 
     def terminate(self) -> None:
         if self.fmu is None:
@@ -207,6 +295,24 @@ class FMUComponent(Component):
         except Exception:
             pass
         self.fmu = None
+
+
+def _status_name(e: BaseException) -> str:
+    names: Dict[Any, str] = {2: "Discard", 3: "Error", 4: "Fatal"}
+    return names.get(getattr(e, "status", None), "an error")
+
+
+def _native(x: Any, type_: str) -> Any:
+    """A value read through fmpy as the master's Python value of ``type_``."""
+    if type_ in FLOAT_TYPES:
+        return float(x)
+    if type_ == "Boolean":
+        return bool(x)
+    if type_ == "String":
+        return x.decode("utf-8", errors="replace") if isinstance(x, bytes) else ("" if x is None else str(x))
+    if type_ == "Binary":
+        return b"" if x is None else bytes(x)
+    return int(x)
 
 
 class PythonComponent(Component):
@@ -229,6 +335,9 @@ class PythonComponent(Component):
     def outputs(self) -> List[str]:
         return [self.output]
 
+    def variable_type(self, name: str) -> Tuple[str, Shape]:
+        return "Float64", ()
+
     def instantiate(self, start_time: float, stop_time: Optional[float]) -> None:
         self.value = 0.0
 
@@ -241,8 +350,8 @@ class PythonComponent(Component):
                 raise ValueError(f"{self.name}: no input '{name}' (inputs: {', '.join(self._inputs)})")
             self.values[name] = float(value)
 
-    def get(self, names: Sequence[str], t: float) -> List[float]:
-        out = []
+    def get(self, names: Sequence[str], t: float) -> List[Any]:
+        out: List[Any] = []
         for name in names:
             if name == self.output:
                 out.append(self.value)
@@ -252,7 +361,7 @@ class PythonComponent(Component):
                 raise ValueError(f"{self.name}: no variable '{name}'")
         return out
 
-    def do_step(self, t: float, h: float) -> None:
+    def do_step(self, t: float, h: float) -> Optional[Termination]:
         try:
             u = float(self.controller.step(t, dict(self.values)))
         except Exception as e:
@@ -260,6 +369,7 @@ class PythonComponent(Component):
         if not math.isfinite(u):
             raise CosimError(self.name, "step", t, "a non-finite output", [f"{self.output} = {u}"])
         self.value = u
+        return None
 
     def terminate(self) -> None:
         pass
