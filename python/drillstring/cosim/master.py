@@ -160,7 +160,12 @@ class System:
         version = comp.fmi_version
         if type_ in FLOAT_TYPES and not shape and not callable(value):
             f = schedule(value, destination)
-            self.external[d] = f if type_ != "Float32" else (lambda t: coerce(f(t), type_, shape, 3, destination))
+            if type_ == "Float32":
+                if isinstance(value, (int, float)):
+                    coerce(value, type_, shape, version, destination)  # out of range: an error now
+                self.external[d] = lambda t: coerce(f(t), type_, shape, version, f"{destination} at t = {t:.9g} s")
+            else:
+                self.external[d] = f
             return
         if callable(value):
             fn = value

@@ -99,8 +99,13 @@ def _scalar(value: Any, type_: str, version: int, where: str) -> Any:
             raise ValueError(f"{where}: String needs a str, got {value!r}")
         return value
     if type_ == BINARY:
+        if isinstance(value, str):  # hexadecimal, as in a model description (and TOML has no bytes)
+            try:
+                return bytes.fromhex(value)
+            except ValueError:
+                raise ValueError(f"{where}: Binary needs bytes or a hexadecimal string, got {value!r}") from None
         if not isinstance(value, (bytes, bytearray)):
-            raise ValueError(f"{where}: Binary needs bytes, got {value!r}")
+            raise ValueError(f"{where}: Binary needs bytes or a hexadecimal string, got {value!r}")
         return bytes(value)
     raise ValueError(f"{where}: variables of type {type_} cannot be set by this master")
 
