@@ -169,8 +169,16 @@ def check_number(name: str, value: object) -> float:
         raise ValueError(f"{name}: must be a number, got {value!r}") from None
 
 
+def is_switch(v: Variable) -> bool:
+    """An Integer parameter that is 0 or 1 (off/on): it also takes ``True``/``False``."""
+    return v.type == "Integer" and v.min == 0 and v.max == 1
+
+
 def check_parameters(parameters: Optional[dict]) -> Dict[str, float]:
-    """Validate parameter names and value types; ranges are checked by the core when it is built."""
+    """Validate parameter names and value types; ranges are checked by the core when it is built.
+
+    Integer parameters refuse non-integral values (no truncation); a 0/1 switch (``axial.enabled``)
+    also takes a bool, an enumeration (``topdrive.mode``) does not."""
     if parameters is None:
         return {}
     if not isinstance(parameters, dict):
@@ -178,6 +186,12 @@ def check_parameters(parameters: Optional[dict]) -> Dict[str, float]:
     out: Dict[str, float] = {}
     for name, value in parameters.items():
         v = check_name(name, PARAMETER, "parameter")
+        if isinstance(value, bool) and is_switch(v):
+            out[name] = int(value)  # True/False (Python or TOML) for a 0/1 switch
+            continue
+        if isinstance(value, bool) and v.type == "Integer":
+            raise ValueError(f"{name}: must be an integer in {v.range_text} (true/false only for 0/1 switches), "
+                             f"got {value!r}")
         x = check_number(name, value)
         if v.type == "Integer":
             if not float(x).is_integer():

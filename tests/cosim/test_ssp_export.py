@@ -24,13 +24,14 @@ def test_fmpy_ssp_master_equals_our_jacobi_master(tmp_path):
         assert set(z.namelist()) == {"SystemStructure.ssd", "resources/parameters.ssv",
                                      "resources/DrillString.fmu", "resources/TopDriveController.fmu"}
         assert 'name="ctrl.controller.tuning_frequency"' in z.read("resources/parameters.ssv").decode()
-    res = ssp.simulate(path, stop_time=5.0, step=h, setpoint=([0.0, 2.0], [0.0, 6.0]))  # schema-validated SSD
+    stop = h * round(5.0 / h)  # fmpy's SSP master makes whole steps only (past a stop time they do not divide)
+    res = ssp.simulate(path, stop_time=stop, step=h, setpoint=([0.0, 2.0], [0.0, 6.0]))  # schema-validated SSD
     s = cosim.System()
     s.add_fmu("string", dfmu.packaged_fmu(2), P)
     s.add_fmu("ctrl", dfmu.packaged_fmu(2, "TopDriveController"), ctrl.fmu_start_values())
     s.connect_topdrive("string", "ctrl")
     s.set_input("ctrl.setpoint.speed", ([h, 2.0 + h], [0.0, 6.0]))  # the SSP's system input lags a step too
-    jac = s.simulate(5.0, h, algorithm="jacobi", record=["string.bit.speed", "string.topdrive.torque"])
+    jac = s.simulate(stop, h, algorithm="jacobi", record=["string.bit.speed", "string.topdrive.torque"])
     n = min(len(res["time"]), len(jac.time) - 1)
     assert n > 300
     assert np.allclose(res["time"][:n], jac.time[1:n + 1], rtol=0, atol=1e-12)

@@ -137,7 +137,7 @@ def test_an_fmu_without_variable_step_never_gets_a_shorter_step(test_fmu):
 
 
 @pytest.mark.parametrize("kind, words", [
-    ("needs_tool2", "needs its execution tool (needsExecutionTool = true)"),
+    ("needs_tool2", "needs its execution tool (needsExecutionTool = true; made by drillstring tests)"),
     ("model_exchange2", "has no Co-Simulation interface (Model Exchange only)"),
     ("scheduled3", "has only FMI 3 Scheduled Execution (clocked partitions), which this fixed-step master does not"),
 ])

@@ -86,17 +86,30 @@ class Component:
         raise NotImplementedError
 
 
-def _fmu_interface(name: str, path: Path, md: Any) -> Any:
-    """The Co-Simulation interface of an FMU, or ValueError saying why this master cannot run it."""
+def _tool_available(md: Any) -> bool:
+    """The execution tool an FMU asks for is here: a PythonFMU3 FMU needs this Python with pythonfmu3."""
+    if str(getattr(md, "generationTool", "") or "").startswith("PythonFMU3"):
+        import importlib.util
+        return importlib.util.find_spec("pythonfmu3") is not None
+    return False
+
+
+def _fmu_interface(name: str, path: Path, md: Any, execution_tool: bool = False) -> Any:
+    """The Co-Simulation interface of an FMU, or ValueError saying why this master cannot run it.
+
+    ``execution_tool``: the caller says the tool of a ``needsExecutionTool`` FMU is installed (it is
+    known to be for a PythonFMU3 FMU when pythonfmu3 is importable)."""
     if md.coSimulation is None:
         if getattr(md, "scheduledExecution", None) is not None:
             raise ValueError(f"{name}: {path.name} has only FMI 3 Scheduled Execution (clocked partitions), "
                              "which this fixed-step master does not support; it needs Co-Simulation")
         raise ValueError(f"{name}: {path.name} has no Co-Simulation interface (Model Exchange only); "
                          "this master runs Co-Simulation FMUs")
-    if md.coSimulation.needsExecutionTool:
-        raise ValueError(f"{name}: {path.name} needs its execution tool (needsExecutionTool = true), "
-                         "which this master cannot start")
+    if md.coSimulation.needsExecutionTool and not (execution_tool or _tool_available(md)):
+        tool = getattr(md, "generationTool", None) or "its generation tool"
+        raise ValueError(f"{name}: {path.name} needs its execution tool (needsExecutionTool = true; made by "
+                         f"{tool}), which this master cannot start: install and start that tool, then pass "
+                         "execution_tool=True")
     return md.coSimulation
 
 
@@ -108,7 +121,7 @@ class FMUComponent(Component):
     """An FMU (FMI 2.0 or 3.0 Co-Simulation) driven through fmpy's FMU2Slave / FMU3Slave."""
 
     def __init__(self, name: str, path: Union[str, Path], start_values: Optional[Mapping[str, object]] = None,
-                 logging_on: bool = False):
+                 logging_on: bool = False, execution_tool: bool = False):
         from fmpy import extract, read_model_description
 
         self.name = name
@@ -120,7 +133,7 @@ class FMUComponent(Component):
         if self.version not in (2, 3):
             raise ValueError(f"{name}: FMI {self.md.fmiVersion} is not supported (FMI 2.0 and 3.0 are)")
         self.fmi_version = self.version
-        cs = _fmu_interface(name, self.path, self.md)
+        cs = _fmu_interface(name, self.path, self.md, execution_tool)
         self.can_change_step = bool(cs.canHandleVariableCommunicationStepSize)
         self.vars = {v.name: v for v in self.md.modelVariables}
         given = dict(start_values or {})

@@ -103,10 +103,13 @@ class System:
         return comp
 
     def add_fmu(self, name: str, path, start_values: Optional[Mapping[str, object]] = None, *,
-                logging_on: bool = False) -> FMUComponent:
+                logging_on: bool = False, execution_tool: bool = False) -> FMUComponent:
         """Adds an FMU; ``start_values`` are checked against the variables' types (Booleans take
-        true/false or 0/1, integers refuse non-integral values, arrays need their shape)."""
-        return self._add(FMUComponent(name, path, start_values, logging_on))
+        true/false or 0/1, integers refuse non-integral values, arrays need their shape).
+
+        An FMU that ``needsExecutionTool`` is refused unless ``execution_tool=True`` says the tool is
+        running (a PythonFMU3 FMU is accepted when pythonfmu3 is installed)."""
+        return self._add(FMUComponent(name, path, start_values, logging_on, execution_tool))
 
     def add_controller(self, name: str, controller, *, inputs: Sequence[str] = MEASUREMENTS,
                        output: str = "motor_torque") -> PythonComponent:
