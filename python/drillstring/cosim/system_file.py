@@ -6,13 +6,14 @@ from pathlib import Path
 from typing import Any, Dict, Mapping, Tuple, Type, Union
 
 from ..tomlfile import check_keys, read_toml
+from .components import CosimError
 from .master import CosimResult, System
 
 __all__ = ["load_system", "run_system"]
 
 TABLES = ("simulation", "fmu", "controller", "connection", "inputs", "topdrive_loop")
 SIMULATION_KEYS = ("stop_time", "step", "start_time", "algorithm", "order", "record", "output")
-FMU_KEYS = ("name", "path", "model", "fmi_version", "start_values", "logging")
+FMU_KEYS = ("name", "path", "model", "fmi_version", "start_values", "logging", "execution_tool")
 CONTROLLER_KEYS = ("name", "type", "for_string", "parameters")
 
 
@@ -43,9 +44,14 @@ def load_system(path: Union[str, Path]) -> Tuple[System, Dict[str, Any]]:
         [[connection]]
         from = "string.topdrive.speed"
         to = "ctrl.measured.speed"
+        # convert = "round"               # only for a float output into an integer input
 
         [inputs]
         "ctrl.setpoint.speed" = { times = [0, 5], values = [0, 10] }
+        "ctrl.enable" = true              # a Boolean input: true/false or 0/1; integers refuse 2.5
+
+    Values take the types of their variables (:mod:`drillstring.cosim.types`); an FMU that
+    ``needsExecutionTool`` needs ``execution_tool = true`` in its ``[[fmu]]`` table (not for PythonFMU3).
     """
     path = Path(path)
     doc = read_toml(path, "system file")
@@ -73,7 +79,8 @@ def _system_from_dict(doc: Mapping[str, Any], path: Path) -> Tuple[System, Dict[
         if ("path" in f) == ("model" in f):
             raise ValueError(f"{where}: give either path or model")
         p = path.parent / f["path"] if "path" in f else dfmu.packaged_fmu(f.get("fmi_version", 2), f["model"])
-        system.add_fmu(f["name"], p, f.get("start_values", {}), logging_on=bool(f.get("logging", False)))
+        system.add_fmu(f["name"], p, f.get("start_values", {}), logging_on=bool(f.get("logging", False)),
+                       execution_tool=bool(f.get("execution_tool", False)))
         starts[f["name"]] = dict(f.get("start_values", {}))
     classes: Dict[str, Type[C.Controller]] = {"StiffPI": C.StiffPI, "SoftTorque": C.SoftTorque, "ZTorque": C.ZTorque}
     for i, c in enumerate(doc.get("controller", [])):
@@ -95,10 +102,10 @@ def _system_from_dict(doc: Mapping[str, Any], path: Path) -> Tuple[System, Dict[
     for loop in doc.get("topdrive_loop", []):
         system.connect_topdrive(loop["string"], loop["controller"])
     for i, conn in enumerate(doc.get("connection", [])):
-        check_keys(conn, ("from", "to"), f"connection[{i}].")
-        if set(conn) != {"from", "to"}:
-            raise ValueError(f"connection[{i}]: needs exactly 'from' and 'to'")
-        system.connect(conn["from"], conn["to"])
+        check_keys(conn, ("from", "to", "convert"), f"connection[{i}].")
+        if not {"from", "to"} <= set(conn):
+            raise ValueError(f"connection[{i}]: needs 'from' and 'to'")
+        system.connect(conn["from"], conn["to"], convert=conn.get("convert"))
     for name, value in doc.get("inputs", {}).items():
         if isinstance(value, dict):
             value = (value.get("times"), value.get("values"))
@@ -113,10 +120,16 @@ def _system_from_dict(doc: Mapping[str, Any], path: Path) -> Tuple[System, Dict[
 
 
 def run_system(path: Union[str, Path], progress: Any = False) -> CosimResult:
-    """Runs a system file (:func:`load_system`) and writes its ``[simulation] output`` CSV if it names one."""
+    """Runs a system file (:func:`load_system`) and writes its ``[simulation] output`` CSV if it names one
+    (on a :class:`CosimError`, the rows before it)."""
     system, sim = load_system(path)
     output = sim.pop("output", None)
-    res = system.simulate(progress=progress, **sim)
+    try:
+        res = system.simulate(progress=progress, **sim)
+    except CosimError as e:
+        if output and e.result is not None:
+            e.result.to_csv(output)  # the rows before the failure
+        raise
     if output:
         res.to_csv(output)
     return res
