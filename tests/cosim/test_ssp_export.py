@@ -11,6 +11,7 @@ import drillstring as ds
 import drillstring.fmu as dfmu
 from drillstring import controllers as C
 from drillstring import cosim, ssp
+from drillstring.cosim import ssp as cosim_ssp
 
 P = {"topdrive.mode": 0, "pipe.length": 1000.0, "bha.length": 0.0, "solver.cell_length": 25.0,
      "bit.inertia": 100.0, "well.inclination": 0.3, "side_friction.transition_speed": 0.05}
@@ -69,3 +70,56 @@ def test_fmpy_container_fmu_equals_our_jacobi_master(tmp_path):
     assert n > 300
     assert np.allclose(res["bit.speed"][:n], jac["string.bit.speed"][:n], rtol=1e-11, atol=1e-9)
     assert np.ptp(res["bit.speed"]) > 3.0
+
+
+def typed_chain(test_fmu):
+    """Two FMI 2 test FMUs connected by a Real, an Integer and a Boolean, with start values and a constant input."""
+    s = cosim.System()
+    s.add_fmu("a", test_fmu("types2"), {"r_in": 1.0, "gain": 0.5})
+    s.add_fmu("b", test_fmu("types2"), {"i_in": 3})
+    s.connect("a.r_out", "b.r_in")
+    s.connect("b.i_out", "a.i_in")
+    s.connect("a.b_out", "b.b_in")
+    s.set_input("a.b_in", True)
+    return s
+
+
+def test_a_typed_system_exported_as_ssp_runs_in_fmpys_ssp_master_as_our_jacobi(tmp_path, test_fmu):
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssv
+
+    path = cosim_ssp.export_system(typed_chain(test_fmu), tmp_path / "typed.ssp", stop_time=1.0)
+    rows = simulate_ssp(str(path), stop_time=1.0, step_size=0.1,
+                        parameter_set=read_ssv(str(path), resource="resources/parameters.ssv"))
+    ours = typed_chain(test_fmu).simulate(1.0, 0.1, algorithm="jacobi")
+    n = min(len(rows), ours.samples - 1)  # fmpy's SSP master may make one more whole step than asked
+    assert n == 10
+    for name in ("a.r_out", "b.r_out", "a.i_out", "b.i_out", "b.b_out"):
+        # fmpy's rows: stamped with the start of each step, values at its end; its steps are exactly h where
+        # ours are t_(k+1) - t_k from t_k = k·h (as fmpy's simulate_fmu), a last-bit difference of the Reals;
+        # its connectors start at 0 where ours start at the outputs' initial values: from the second row on
+        np.testing.assert_allclose(np.asarray(rows[name][1:n], dtype=float), ours[name][2:n + 1], rtol=1e-14,
+                                   atol=0, err_msg=name)
+
+
+def test_what_an_ssp_cannot_hold_is_refused_by_name(tmp_path, test_fmu):
+    s = typed_chain(test_fmu)
+    s.add_controller("ctrl", lambda t, m: 0.0)
+    with pytest.raises(ValueError, match="SSP export: component ctrl is a Python controller"):
+        cosim_ssp.export_system(s, tmp_path / "x.ssp", stop_time=1.0)
+    s = cosim.System()
+    s.add_fmu("b", test_fmu("types3"))
+    s.add_fmu("a", test_fmu("types2"))
+    s.connect("b.f32_out", "a.r_in")
+    with pytest.raises(ValueError, match=r"SSP export: b.f32_out is Float32, which SSP 1.0 has no connector type for"):
+        cosim_ssp.export_system(s, tmp_path / "x.ssp", stop_time=1.0)
+    s = cosim.System()
+    s.add_fmu("a", test_fmu("types2"))
+    s.add_fmu("b", test_fmu("types2"))
+    s.connect("a.i_out", "b.r_in")
+    with pytest.raises(ValueError, match=r"connection a.i_out → b.r_in converts Integer to Real"):
+        cosim_ssp.export_system(s, tmp_path / "x.ssp", stop_time=1.0)
+    s.connections.clear()
+    s.set_input("a.r_in", ([0, 1], [0, 1]))
+    with pytest.raises(ValueError, match=r"input a.r_in varies in time"):
+        cosim_ssp.export_system(s, tmp_path / "x.ssp", stop_time=1.0)

@@ -93,6 +93,7 @@ class System:
         self.components: Dict[str, Component] = {}
         self.connections: List[Connection] = []
         self.external: Dict[Tuple[str, str], Callable[[float], Any]] = {}
+        self.constant_inputs: Dict[Tuple[str, str], Any] = {}  # the external inputs that are constants
 
     def _add(self, comp: ComponentT) -> ComponentT:
         if not comp.name or "." in comp.name:
@@ -163,6 +164,8 @@ class System:
         version = comp.fmi_version
         if type_ in FLOAT_TYPES and not shape and not callable(value):
             f = schedule(value, destination)
+            if isinstance(value, (int, float)):
+                self.constant_inputs[d] = coerce(value, type_, shape, version, destination)
             if type_ == "Float32":
                 if isinstance(value, (int, float)):
                     coerce(value, type_, shape, version, destination)  # out of range: an error now
@@ -182,6 +185,7 @@ class System:
             return
         c = coerce(value, type_, shape, version, destination)
         self.external[d] = lambda t: c
+        self.constant_inputs[d] = c
 
     def _points(self, start_time: float, stop_time: float, step: float, comps: Sequence[Component]) -> List[float]:
         """Communication points t0 + k·h from the integer k, and ``stop_time`` after a last shorter step

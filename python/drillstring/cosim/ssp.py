@@ -150,4 +150,104 @@ def simulate(path: Union[str, os.PathLike], stop_time: float, step: float,
     return out
 
 
-__all__ = ["CONNECTIONS", "check_system", "export_ssp", "simulate"]
+# SSP 1.0 connector types (its types are FMI 2's) of the FMI types that have one
+SSP_TYPES = {"Real": "Real", "Float64": "Real", "Integer": "Integer", "Int32": "Integer", "Boolean": "Boolean",
+             "String": "String"}
+
+
+def export_system(system: Any, path: Union[str, os.PathLike], *, stop_time: float, start_time: float = 0.0) -> Path:
+    """Writes any :class:`drillstring.cosim.System` of FMUs as an SSP 1.0: an SSD with every FMU (zipped
+    under ``resources/``), a connector for each connected input and each numeric output of an SSP type
+    (String ones when connected), the connections, and an SSV with the start values and the constant
+    external inputs (by variable name). So fmpy's SSP master runs it: it wants every input connector
+    connected and reads every output connector, which it cannot for String.
+
+    What SSP 1.0 cannot hold is refused naming it: a Python component (export it as an FMU with
+    :mod:`.pythonfmu`), a connected or given variable of a type SSP 1.0 has no connector for (FMI 3's
+    Float32, Int8..UInt64 but Int32, Binary; Enumeration, which would need the SSD's enumerations),
+    arrays, a connection that converts (SSP connects equal types; no rounding), and an external input
+    that varies in time (a master takes those separately, e.g. fmpy's ``simulate_ssp(input=...)``).
+    Orderings, early termination and the stop time are the master's business, not the SSP's; the SSD's
+    ``DefaultExperiment`` holds ``start_time`` and ``stop_time`` exactly."""
+    from .components import FMUComponent
+
+    for name, comp in system.components.items():
+        if not isinstance(comp, FMUComponent):
+            raise ValueError(f"SSP export: component {name} is a Python controller, which an SSP cannot hold "
+                             "(export it as an FMU with drillstring.cosim.pythonfmu)")
+
+    def ssp_type(comp: str, var: str, why: str) -> str:
+        type_, shape = system.components[comp].variable_type(var)
+        if shape:
+            raise ValueError(f"SSP export: {comp}.{var} is an array ({type_}{list(shape)}), which SSP 1.0 "
+                             f"connectors cannot hold ({why})")
+        if type_ not in SSP_TYPES:
+            raise ValueError(f"SSP export: {comp}.{var} is {type_}, which SSP 1.0 has no connector type for ({why})")
+        return SSP_TYPES[type_]
+
+    for sc, sv, dc, dv, _ in system.connections:
+        a, b = ssp_type(sc, sv, "connected"), ssp_type(dc, dv, "connected")
+        if a != b:
+            raise ValueError(f"SSP export: connection {sc}.{sv} → {dc}.{dv} converts {a} to {b}, "
+                             "which an SSP connection does not")
+    for (dc, dv) in system.external:
+        if (dc, dv) not in system.constant_inputs:
+            raise ValueError(f"SSP export: input {dc}.{dv} varies in time, which an SSP cannot hold "
+                             "(give it to the master that runs the SSP)")
+    values: Dict[str, Any] = {}
+    for name, comp in system.components.items():
+        for var, value in comp.start_values.items():
+            ssp_type(name, var, "a start value")
+            values[f"{name}.{var}"] = value
+    for (dc, dv), value in system.constant_inputs.items():
+        ssp_type(dc, dv, "an input")
+        values[f"{dc}.{dv}"] = value
+    out = ['<?xml version="1.0" encoding="UTF-8"?>\n',
+           f'<ssd:SystemStructureDescription {SSD_NS} version="1.0" name="system" generationTool="drillstring">\n',
+           '  <ssd:System name="system">\n',
+           '    <ssd:ParameterBindings>\n      <ssd:ParameterBinding source="resources/parameters.ssv"/>\n'
+           '    </ssd:ParameterBindings>\n    <ssd:Elements>\n']
+    sources = {}
+    for name, comp in system.components.items():
+        sources[name] = f"resources/{name}.fmu"
+        out.append(f'      <ssd:Component name={quoteattr(name)} type="application/x-fmu-sharedlibrary" '
+                   f'source="{sources[name]}">\n        <ssd:Connectors>\n')
+        connected = ({dv for _, _, dc, dv, _ in system.connections if dc == name}
+                     | {sv for sc, sv, _, _, _ in system.connections if sc == name})
+        for var in [v for v in comp.inputs() if v in connected] + comp.outputs():
+            type_, shape = comp.variable_type(var)
+            if shape or type_ not in SSP_TYPES or (type_ == "String" and var not in connected):
+                continue  # not connectable in SSP 1.0 (refused above if it is connected)
+            kind = "input" if var in comp.inputs() else "output"
+            out.append(f'          <ssd:Connector name={quoteattr(var)} kind="{kind}"><ssc:{SSP_TYPES[type_]}/>'
+                       '</ssd:Connector>\n')
+        out.append('        </ssd:Connectors>\n      </ssd:Component>\n')
+    out.append('    </ssd:Elements>\n    <ssd:Connections>\n')
+    for sc, sv, dc, dv, _ in system.connections:
+        out.append(f'      <ssd:Connection startElement={quoteattr(sc)} startConnector={quoteattr(sv)} '
+                   f'endElement={quoteattr(dc)} endConnector={quoteattr(dv)}/>\n')
+    out.append('    </ssd:Connections>\n  </ssd:System>\n')
+    out.append(f'  <ssd:DefaultExperiment startTime="{float(start_time)!r}" stopTime="{float(stop_time)!r}"/>\n')
+    out.append('</ssd:SystemStructureDescription>\n')
+    ssv = ['<?xml version="1.0" encoding="UTF-8"?>\n',
+           '<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+           'version="1.0" name="parameters">\n', '  <ssv:Parameters>\n']
+    for name, value in values.items():
+        comp, var = name.split(".", 1)
+        kind = ssp_type(comp, var, "a value")
+        text = (str(value).lower() if kind == "Boolean" else str(int(value)) if kind == "Integer"
+                else repr(float(value)) if kind == "Real" else str(value))
+        ssv.append(f'    <ssv:Parameter name={quoteattr(name)}><ssv:{kind} value={quoteattr(text)}/></ssv:Parameter>\n')
+    ssv.append('  </ssv:Parameters>\n</ssv:ParameterSet>\n')
+
+    def write(tmp: str) -> None:
+        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+            z.writestr("SystemStructure.ssd", "".join(out))
+            z.writestr("resources/parameters.ssv", "".join(ssv))
+            for name, comp in system.components.items():
+                z.write(comp.path, sources[name])
+
+    return write_atomically(Path(path), write)
+
+
+__all__ = ["CONNECTIONS", "SSP_TYPES", "check_system", "export_ssp", "export_system", "simulate"]
