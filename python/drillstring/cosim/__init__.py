@@ -30,12 +30,20 @@ callable; at a communication step from t it is called with its inputs (the value
 their names, e.g. ``measured.speed``) and its returned value becomes its output (``motor_torque``)
 after the step, as the TopDriveController FMU does.
 
-An FMU returning Error or Discard (or Fatal) stops the run with :class:`CosimError`, which names the
-component, the call and the time, and carries the FMU's logged messages.
+Communication points are t_k = t_0 + k·h from the integer k, and a last, shorter step reaches
+``stop_time`` when ``h`` does not divide the span (refused if an FMU cannot change its step).
+
+Every FMI 2 and FMI 3 type, and FMI 3 arrays, can be set, connected and recorded; the values each
+takes and the conversions a connection makes are in :mod:`.types`.
+
+An FMU asking to end the run (FMI 2 Discard with fmi2Terminated, FMI 3 terminateSimulation or
+earlyReturn) ends it cleanly with the rows so far (``res.stopped_by``, ``res.stop_reason``). An FMU
+returning Error, Fatal or another Discard stops the run with :class:`CosimError`, which names the
+component, the call and the time, carries the FMU's logged messages and the rows so far (``err.result``).
 
 Modules: :mod:`.master` (``System``, ``CosimResult``), :mod:`.components` (FMUs and Python controllers
-as components), :mod:`.system_file` (``load_system``, ``run_system``: systems written in TOML), and the
-exports of the string + controller system to other masters: :mod:`.ssp` (an SSP for fmpy's SSP master),
+as components), :mod:`.types` (FMI types, value checks and connection conversions), :mod:`.system_file` (``load_system``, ``run_system``: systems written in TOML), and the
+exports of the string + controller system to other masters: :mod:`.ssp` (an SSP for fmpy's SSP master; also of any system of FMUs),
 :mod:`.container` (one fmpy container FMU) and :mod:`.pythonfmu` (a Python controller as an FMU).
 """
 
