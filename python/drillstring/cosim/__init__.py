@@ -42,8 +42,9 @@ returning Error, Fatal or another Discard stops the run with :class:`CosimError`
 component, the call and the time, carries the FMU's logged messages and the rows so far (``err.result``).
 
 Modules: :mod:`.master` (``System``, ``CosimResult``), :mod:`.components` (FMUs and Python controllers
-as components), :mod:`.types` (FMI types, value checks and connection conversions), :mod:`.system_file` (``load_system``, ``run_system``: systems written in TOML), and the
-exports of the string + controller system to other masters: :mod:`.ssp` (an SSP for fmpy's SSP master; also of any system of FMUs),
+as components), :mod:`.types` (FMI types, value checks and connection conversions), :mod:`.system_file`
+(``load_system``, ``run_system``: systems written in TOML), and the exports to other masters:
+:mod:`.ssp` (an SSP for fmpy's SSP master, of the string + controller system or of any system of FMUs),
 :mod:`.container` (one fmpy container FMU) and :mod:`.pythonfmu` (a Python controller as an FMU).
 """
 
