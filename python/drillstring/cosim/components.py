@@ -146,6 +146,7 @@ class FMUComponent(Component):
         for key in sorted(given, key=lambda k: self.vars[k].causality != "structuralParameter"):
             t, shape = self.variable_type(key)
             self.start_values[key] = coerce(given[key], t, shape, self.version, f"{name}.{key}")
+        self.__dict__.pop("_types", None)  # shapes read while the start values were checked: read again
         self.logging_on = logging_on
         self._unzipdir = extract(str(self.path))
         self.fmu: Any = None
@@ -161,6 +162,12 @@ class FMUComponent(Component):
         return [n for n, v in self.vars.items() if v.causality == "output"]
 
     def variable_type(self, name: str) -> Tuple[str, Shape]:
+        cache = self.__dict__.setdefault("_types", {})
+        if name not in cache:
+            cache[name] = self._variable_type(name)
+        return cache[name]
+
+    def _variable_type(self, name: str) -> Tuple[str, Shape]:
         v = self.vars[name]
         shape = []
         for d in getattr(v, "dimensions", None) or []:
