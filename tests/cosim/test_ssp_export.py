@@ -123,3 +123,52 @@ def test_what_an_ssp_cannot_hold_is_refused_by_name(tmp_path, test_fmu):
     s.set_input("a.r_in", ([0, 1], [0, 1]))
     with pytest.raises(ValueError, match=r"input a.r_in varies in time"):
         cosim_ssp.export_system(s, tmp_path / "x.ssp", stop_time=1.0)
+
+
+def typed_fmi3_chain(test_fmu):
+    """Two FMI 3 test FMUs connected by a Float64, an Int32, a Boolean and a Float32, with a constant input."""
+    s = cosim.System()
+    s.add_fmu("a", test_fmu("types3"), {"f64_in": 1.0, "gain": 0.5, "f32_in": 0.1})
+    s.add_fmu("b", test_fmu("types3"), {"i32_in": 3})
+    s.connect("a.f64_out", "b.f64_in")
+    s.connect("b.i32_out", "a.i32_in")
+    s.connect("a.bool_out", "b.bool_in")
+    s.connect("a.f32_out", "b.f32_in")
+    s.set_input("a.u8_in", 7)
+    return s
+
+
+def test_a_typed_system_exported_as_a_container_equals_our_jacobi(tmp_path, test_fmu):
+    from fmpy import simulate_fmu
+
+    from drillstring.cosim import container
+
+    path = container.export_system(typed_fmi3_chain(test_fmu), tmp_path / "typed.fmu", step=0.1)
+    rows = simulate_fmu(str(path), stop_time=1.0, output_interval=0.1)
+    ours = typed_fmi3_chain(test_fmu).simulate(1.0, 0.1, algorithm="jacobi")
+    names = [n for n in rows.dtype.names if n != "time"]
+    assert "b.f32_out" in names and "a.u64_out" in names and "a.arr_out" not in names  # arrays are not exposed
+    np.testing.assert_array_equal(rows["time"], ours.time)
+    for name in names:  # the container's steps are exactly h, ours t_(k+1) - t_k: a last-bit difference at most
+        np.testing.assert_allclose(np.asarray(rows[name], dtype=float), ours[name], rtol=1e-14, atol=0, err_msg=name)
+    assert ours["b.f32_out"][-1] == float(np.float32(3) * np.float32(3) * np.float32(0.1))
+
+
+def test_what_a_container_cannot_hold_is_refused_by_name(tmp_path, test_fmu):
+    from drillstring.cosim import container
+
+    s = typed_fmi3_chain(test_fmu)
+    s.add_controller("ctrl", lambda t, m: 0.0)
+    with pytest.raises(ValueError, match="container export: component ctrl is a Python controller"):
+        container.export_system(s, tmp_path / "x.fmu", step=0.1)
+    s = cosim.System()
+    s.add_fmu("a", test_fmu("types3"), {"arr_in": [1.0, 2.0, 3.0]})
+    s.add_fmu("b", test_fmu("types3"))
+    with pytest.raises(ValueError, match=r"container export: a.arr_in \(Float64\[3\]\) has a value given"):
+        container.export_system(s, tmp_path / "x.fmu", step=0.1)
+    s = cosim.System()
+    s.add_fmu("a", test_fmu("types3"))
+    s.add_fmu("b", test_fmu("types3"))
+    s.connect("a.i16_out", "b.f64_in")
+    with pytest.raises(ValueError, match=r"connection a.i16_out → b.f64_in converts Int16 to Float64"):
+        container.export_system(s, tmp_path / "x.fmu", step=0.1)
