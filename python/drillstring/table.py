@@ -190,8 +190,8 @@ def check_parameters(parameters: Optional[dict]) -> Dict[str, float]:
             out[name] = int(value)  # True/False (Python or TOML) for a 0/1 switch
             continue
         if isinstance(value, bool) and v.type == "Integer":
-            raise ValueError(f"{name}: must be an integer in {v.range_text} (true/false only for 0/1 switches), "
-                             f"got {value!r}")
+            raise ValueError(f"{name}: must be an integer number in {v.range_text} (true/false only for 0/1 "
+                             f"switches), got {value!r}")
         x = check_number(name, value)
         if v.type == "Integer":
             if not float(x).is_integer():

@@ -20,7 +20,7 @@ def test_a_switch_takes_a_bool_or_0_and_1(flag, expected):
 
 
 @pytest.mark.parametrize("params, words", [
-    ({"topdrive.mode": True}, "topdrive.mode: must be an integer in [0, 2] (true/false only for 0/1 switches)"),
+    ({"topdrive.mode": True}, "topdrive.mode: must be an integer number in [0, 2] (true/false only for 0/1 switches)"),
     ({"topdrive.mode": 1.5}, "topdrive.mode: must be an integer in [0, 2], got 1.5"),
     ({"bit.blades": 2.7}, "bit.blades: must be an integer in [1, 100], got 2.7"),
     ({"pipe.length": True}, "pipe.length: must be a number, got True"),

@@ -175,3 +175,20 @@ def test_inputs_and_start_values_take_the_values_of_their_type(test_fmu):
     res = b.simulate(0.2, 0.1, record=["b.arr_out", "b.bin_out"])
     assert res.names == [f"b.arr_out[{i},{j}]" for i in range(2) for j in range(3)]
     assert res["b.arr_out[1,2]"].tolist() == [6.0] * 3 and res.objects["b.bin_out"] == [b"\n\x0b"] * 3
+
+
+def test_a_value_an_input_cannot_take_during_the_run_is_an_error_with_the_rows(test_fmu):
+    s = cosim.System()
+    s.add_fmu("a", test_fmu("types2"), {"r_in": 1e9, "gain": 1.0})
+    s.add_fmu("b", test_fmu("types3"))
+    s.connect("a.r_out", "b.i8_in", convert="round")  # past Int8's 127 once a has made its first step
+    with pytest.raises(cosim.CosimError, match=r"b: set inputs returned a value its type cannot take at t = 0 s: "
+                                               r"connection a.r_out → b.i8_in: 100000000 is outside the range of "
+                                               r"Int8 \[-128, 127\]") as err:
+        s.simulate(1.0, 0.1)
+    assert err.value.result.samples == 1
+    s = cosim.System()
+    s.add_fmu("a", test_fmu("types2"))
+    s.set_input("a.b_in", lambda t: 0.5)
+    with pytest.raises(cosim.CosimError, match=r"a.b_in at t = 0 s: Boolean needs true/false or 0/1, got 0.5"):
+        s.simulate(1.0, 0.1)

@@ -334,10 +334,6 @@ class System:
         except CosimError as e:
             e.result = result() if rows else None
             raise
-        except ValueError as e:  # a value a connection cannot convert at this time
-            err = CosimError("connection", "convert", times[-1] if times else start_time, "an error", [str(e)])
-            err.result = result() if rows else None
-            raise err from None
         finally:
             for c in comps:
                 c.terminate()
@@ -361,10 +357,13 @@ class System:
 
     def _set_inputs(self, c, by_dest, ext_by, t, snapshot) -> None:
         values = {}
-        for dv, f in ext_by[c.name]:
-            values[dv] = f(t)
-        for sc, sv, dv, fn in by_dest[c.name]:
-            x = snapshot[(sc, sv)] if snapshot is not None else self.components[sc].get([sv], t)[0]
-            values[dv] = fn(x)
+        try:
+            for dv, f in ext_by[c.name]:
+                values[dv] = f(t)
+            for sc, sv, dv, fn in by_dest[c.name]:
+                x = snapshot[(sc, sv)] if snapshot is not None else self.components[sc].get([sv], t)[0]
+                values[dv] = fn(x)
+        except ValueError as e:  # a value its input's type cannot take (a rounding out of range, a bad function value)
+            raise CosimError(c.name, "set inputs", t, "a value its type cannot take", [str(e)]) from None
         if values:
             c.set(values, t)
