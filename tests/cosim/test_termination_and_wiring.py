@@ -192,3 +192,13 @@ def test_a_value_an_input_cannot_take_during_the_run_is_an_error_with_the_rows(t
     s.set_input("a.b_in", lambda t: 0.5)
     with pytest.raises(cosim.CosimError, match=r"a.b_in at t = 0 s: Boolean needs true/false or 0/1, got 0.5"):
         s.simulate(1.0, 0.1)
+
+
+@pytest.mark.parametrize("algorithm", cosim.ALGORITHMS)
+def test_an_fmi3_early_return_ends_the_run_where_the_fmu_stopped(test_fmu, algorithm):
+    s = cosim.System()
+    s.add_fmu("b", test_fmu("types3"), {"return_early_at": 0.25, "f64_in": 1.0})
+    res = s.simulate(1.0, 0.1, algorithm=algorithm)
+    assert res.stopped_by == "b" and res.stop_reason == "earlyReturn at t = 0.25 s"
+    assert res.time.tolist() == [0.0, 0.1, 0.2, 0.25]
+    assert res["b.f64_out"][-1] == pytest.approx(2.0 * 0.25, rel=1e-14)

@@ -49,6 +49,7 @@ TYPES3 = [
     Var("time", "Float64", 0, "independent"),
     *_io("f64", "Float64", 1, "0"),
     Var("terminate_at", "Float64", 3, "parameter", "1e300"), Var("gain", "Float64", 4, "parameter", "2"),
+    Var("return_early_at", "Float64", 8, "parameter", "1e300"),
     Var("arr_in", "Float64", 5, "input", "0 0 0", ("3",)), Var("arr_out", "Float64", 6, "output", None, ("2", "3")),
     Var("n", "UInt64", 40, "structuralParameter", "3"), Var("y", "Float64", 7, "output", None, ("vr:40",)),
     *_io("f32", "Float32", 10, "0"), *_io("i8", "Int8", 12, "0"), *_io("u8", "UInt8", 14, "0"),

@@ -5,6 +5,7 @@
  *   int32_out = int32_in + number of steps   every other <type>_out = <type>_in   bool_out = not bool_in
  *   arr_out[i][j] = (i + 1) * arr_in[j]  (2 x 3)          y[k] = (k + 1) * x  (k < n, n = 3)
  *   the step ending at or after terminate_at sets terminateSimulation
+ *   a step over return_early_at ends there with earlyReturn (though the importer did not allow it)
  *
  * The model description is written by tests/cosim/fmus/build.py; the FMI functions this model has no use
  * for are generated stubs. */
@@ -15,7 +16,7 @@
 #include "fmi3Functions.h"
 
 enum {
-    F64_IN = 1, F64_OUT = 2, TERMINATE_AT = 3, GAIN = 4, ARR_IN = 5, ARR_OUT = 6, Y = 7,
+    F64_IN = 1, F64_OUT = 2, TERMINATE_AT = 3, GAIN = 4, ARR_IN = 5, ARR_OUT = 6, Y = 7, RETURN_EARLY_AT = 8,
     F32_IN = 10, F32_OUT = 11, I8_IN = 12, I8_OUT = 13, U8_IN = 14, U8_OUT = 15, I16_IN = 16, I16_OUT = 17,
     U16_IN = 18, U16_OUT = 19, I32_IN = 20, I32_OUT = 21, U32_IN = 22, U32_OUT = 23, I64_IN = 24, I64_OUT = 25,
     U64_IN = 26, U64_OUT = 27, BOOL_IN = 28, BOOL_OUT = 29, STR_IN = 30, STR_OUT = 31, BIN_IN = 32, BIN_OUT = 33,
@@ -77,6 +78,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String tok
     m->log = logMessage;
     m->env = env;
     m->f64[TERMINATE_AT] = 1e300;
+    m->f64[RETURN_EARLY_AT] = 1e300;
     m->f64[GAIN] = 2.0;
     m->u64[N] = N_Y;
     m->i64[ENUM_IN] = 1;
@@ -239,12 +241,14 @@ fmi3Status fmi3DoStep(fmi3Instance inst, fmi3Float64 t, fmi3Float64 h, fmi3Boole
                       fmi3Float64 *lastSuccessfulTime) {
     (void)noSetFMUStatePriorToCurrentPoint;
     Model *m = inst;
-    m->f64[F64_OUT] += m->f64[GAIN] * m->f64[F64_IN] * h;
+    fmi3Float64 end = t + h;
+    *earlyReturn = t < m->f64[RETURN_EARLY_AT] && m->f64[RETURN_EARLY_AT] < end;
+    if (*earlyReturn) end = m->f64[RETURN_EARLY_AT];
+    m->f64[F64_OUT] += m->f64[GAIN] * m->f64[F64_IN] * (end - t);
     m->steps += 1;
     update_outputs(m);
     *eventHandlingNeeded = fmi3False;
-    *earlyReturn = fmi3False;
-    *lastSuccessfulTime = t + h;
+    *lastSuccessfulTime = end;
     *terminateSimulation = t + h >= m->f64[TERMINATE_AT] - 1e-12 * (1 + m->f64[TERMINATE_AT]);
     return fmi3OK;
 }
