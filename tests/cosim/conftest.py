@@ -3,7 +3,7 @@ system C compiler and the FMI headers of the installed fmpy."""
 
 import pytest
 
-from tests.cosim.fmus.build import build
+from tests.cosim.fmus.build import build, build_python
 
 
 @pytest.fixture(scope="session")
@@ -18,3 +18,9 @@ def test_fmu(tmp_path_factory):
         return cache[kind]
 
     return get
+
+
+@pytest.fixture(scope="session")
+def typed_python_fmu(tmp_path_factory):
+    """The pythonfmu3 test FMU (tests/cosim/fmus/TypedPython.py)."""
+    return build_python(tmp_path_factory.mktemp("cosim-python-fmu"))

@@ -72,3 +72,15 @@ def test_fmi3_fmu_with_every_type_and_arrays_alone_equals_fmpy(test_fmu, kind, t
     assert [last[f"m.arr_out[{i},{j}]"] for i in range(2) for j in range(3)] == [1, -2, 0.25, 2, -4, 0.5]
     assert [last[f"m.y[{k}]"] for k in range(3)] == [(k + 1) * last["m.f64_out"] for k in range(3)]
     assert ours.objects["m.str_out"][-1] == "hello" and ours.objects["m.bin_out"][-1] == b"\x00\xff"
+
+
+def test_a_pythonfmu3_fmu_with_boolean_integer_and_string_variables_alone_equals_fmpy(typed_python_fmu):
+    start = {"enable": True, "count": 3, "label": "pipe"}
+    s = cosim.System()
+    s.add_fmu("m", typed_python_fmu, start)  # needsExecutionTool: accepted, pythonfmu3 is installed
+    s.set_input("m.enable", ([0.0, 0.45], [True, False]))
+    ours = s.simulate(1.0, 0.1)
+    theirs = simulate_fmu(str(typed_python_fmu), stop_time=1.0, output_interval=0.1, start_values=start,
+                          input=np.array([(0.0, True), (0.45, False)], dtype=[("time", float), ("enable", bool)]))
+    assert_same_as_fmpy(ours, theirs, typed_python_fmu)
+    assert ours["m.total"][-1] == 15 and ours.objects["m.label_out"][-1] == "pipe"

@@ -4,6 +4,7 @@ with fmpy (``fmpy/c-code``), and every FMI function a source does not define get
 error (fmpy loads them all), generated from the headers' function types.
 
 ``build(kind, directory)`` returns the path of one FMU; ``KINDS`` lists what can be built.
+``build_python(directory)`` builds the pythonfmu3 FMU of TypedPython.py.
 """
 
 from __future__ import annotations
@@ -223,3 +224,10 @@ def build(kind_name: str, directory: Path) -> Path:
         for f in files:
             z.write(f, f.relative_to(work).as_posix())
     return fmu
+
+
+def build_python(directory: Path) -> Path:
+    """The pythonfmu3 FMU of TypedPython.py, built in ``directory``."""
+    from pythonfmu3 import FmuBuilder
+
+    return Path(FmuBuilder.build_FMU(HERE / "TypedPython.py", dest=Path(directory)))
