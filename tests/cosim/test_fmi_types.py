@@ -84,3 +84,12 @@ def test_a_pythonfmu3_fmu_with_boolean_integer_and_string_variables_alone_equals
                           input=np.array([(0.0, True), (0.45, False)], dtype=[("time", float), ("enable", bool)]))
     assert_same_as_fmpy(ours, theirs, typed_python_fmu)
     assert ours["m.total"][-1] == 15 and ours.objects["m.label_out"][-1] == "pipe"
+
+
+def test_the_controller_test_fmu_alone_equals_fmpy(test_fmu):
+    path = test_fmu("controller3")
+    start = {"enable": True, "mode": 1, "kp": 2.0, "ki": 0.5, "setpoint.speed": 3.0, "measured.speed": 1.0}
+    ours = run_ours(path, start, 1.0, 0.1)
+    theirs = simulate_fmu(str(path), stop_time=1.0, output_interval=0.1, start_values=start)
+    assert_same_as_fmpy(ours, theirs, path)
+    assert ours["m.motor_torque"][-1] == float(np.float32(2.0 * 2 + 0.5 * 2 * 1.0))  # PI on e = 2 for 1 s
