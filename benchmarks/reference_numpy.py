@@ -183,16 +183,21 @@ class Reference:
         if start_time is not None:
             self.t0 = float(start_time)
         O = float(self.p["initial.speed"])
-        # Rigid rotation with zero torque: α = ζΩ0, β = −ζΩ0.
-        self.a = self.zeta * O
-        self.b = -self.zeta * O
+        # Rigid rotation with zero torque: α = ζΩ0, β = −ζΩ0, on the lattice of step 0 (docs/numerics.md,
+        # "One sublattice"): segment j carries α if node j is active (j even), else β; the other is 0.
+        even = (np.arange(self.N) % 2) == 0
+        self.a = np.where(even, self.zeta * O, 0.0)
+        self.b = np.where(even, 0.0, -self.zeta * O)
         self.w = np.full(self.N + 1, O)
+        self.top_pending = self.inputs["topdrive.motor_torque"]
         self.top_wave = 0.0
         self.bit_wave = 0.0
         self.top_angle = 0.0
         self.bit_angle = 0.0
         self.n = 0
         self._q_interior = np.zeros(max(self.N - 1, 0))
+        self._q_top = self._q_bit = 0.0
+        self._top_torque = self._bit_torque = 0.0
         self._out = dict(top_torque=0.0, bit_torque=0.0, side=0.0, bit_stuck=(O == 0.0))
         # Before the first step there is no node solve; report what the initial state implies: zero
         # torque everywhere, no friction reaction, stuck iff not rotating.
@@ -305,9 +310,15 @@ class Reference:
         a, b, w = self.a, self.b, self.w
         wc = p["side_friction.transition_speed"]
         zeta = self.zeta
-        new_a = np.empty_like(a)
-        new_b = np.empty_like(b)
-        stuck = np.zeros(N + 1, dtype=bool)
+        # One sublattice: at step n+1 only the nodes with j + n + 1 even are solved; the others keep their
+        # speed and reaction, and the lattice carries one wave per segment (the other entry 0).
+        n1 = self.n + 1
+        active = ((np.arange(N + 1) + n1) % 2) == 0
+        h = 2.0 * dt  # the time between two updates of a node
+        new_a = np.zeros_like(a)
+        new_b = np.zeros_like(b)
+        stuck = self._stuck.copy()
+        w_int = w[1:-1].copy()
 
         # ---- interior nodes 1..N-1, vectorised -------------------------------------------------
         if N >= 2:
@@ -325,19 +336,42 @@ class Reference:
             u, fu = self._side_root(M, Cs, Cd, wc)(np.where(stuck_i, np.abs(R) + Cs + 1.0, r))
             u_keep = u
             om = np.where(stuck_i, 0.0, s * u)
-            self._q_interior = np.where(stuck_i, R, s * fu)
-            new_a[1:] = beta_in + 2.0 * self._zr * om
-            new_b[:-1] = alpha_in - 2.0 * self._zl * om
-            stuck[1:-1] = stuck_i
-            w_int = om
+            act = active[1:-1]
+            self._q_interior = np.where(act, np.where(stuck_i, R, s * fu), self._q_interior)
+            new_a[1:] = np.where(act, beta_in + 2.0 * self._zr * om, 0.0)
+            new_b[:-1] = np.where(act, alpha_in - 2.0 * self._zl * om, 0.0)
+            stuck[1:-1] = np.where(act, stuck_i, stuck[1:-1])
+            w_int = np.where(act, om, w_int)
             # Kept (by reference, no copy) for diagnosing a disagreement: how close each interior
             # node was to its stick/slip thresholds in the last step.
             self.last_interior = dict(R=R, Cs=Cs, Cd=Cd, M=M, wprev=wprev, u_keep=u_keep)
-        else:
-            w_int = np.empty(0)
 
-        # ---- top node 0 --------------------------------------------------------------------------
+        # ---- top node 0 (active at even steps) ----------------------------------------------------
+        top_on, bit_on = bool(active[0]), bool(active[N])
+        if top_on:
+            self._top_node(a, b, new_a, stuck, h)
+        else:
+            self.top_pending = self.inputs["topdrive.motor_torque"]
+        if bit_on:
+            self._bit_node(a, new_b, stuck, h)
+        new_w = w.copy()
+        new_w[1:-1] = w_int
+        if top_on:
+            new_w[0] = self._om0
+        if bit_on:
+            new_w[N] = self._omN
+        self.a, self.b, self.w = new_a, new_b, new_w
+        self.n = n1
+        self._stuck = stuck
+        self._out = dict(top_torque=self._top_torque, bit_torque=self._bit_torque,
+                         side=float(self._q_top + self._q_interior.sum() + self._q_bit), bit_stuck=bool(stuck[N]))
+
+    def _top_node(self, a, b, new_a, stuck, h):
+        p = self.p
+        wc = p["side_friction.transition_speed"]
+        zeta = self.zeta
         mode = p["topdrive.mode"]
+        w = self.w
         beta_top = b[0]
         z0 = zeta[0]
         d0 = self.node_damping[0]
@@ -352,10 +386,11 @@ class Reference:
         else:
             if mode == 0:
                 I = p["topdrive.inertia"]
-                tm = self.inputs["topdrive.motor_torque"]
+                # The inertia integrates the motor torque over both steps since its last update.
+                tm = 0.5 * (self.top_pending + self.inputs["topdrive.motor_torque"])
                 if I > 0.0:
-                    M = I / dt + z0 / 2.0 + d0
-                    R = I * w_top_old / dt + tm - 0.5 * (beta_top + self.top_wave)
+                    M = I / h + z0 / 2.0 + d0
+                    R = I * w_top_old / h + tm - 0.5 * (beta_top + self.top_wave)
                 else:
                     M = z0 + d0
                     R = tm - beta_top
@@ -371,10 +406,16 @@ class Reference:
             else:
                 top_torque = p["topdrive.coupling_damping"] * (cmd - om0)
         new_a[0] = beta_top + 2.0 * z0 * om0
-        top_wave = beta_top + z0 * om0
+        self.top_wave = beta_top + z0 * om0
         stuck[0] = st0
+        self.top_angle += h * (w_top_old + om0) / 2.0
+        self._om0, self._top_torque, self._q_top = om0, top_torque, Q0
 
-        # ---- bit node N -----------------------------------------------------------------------
+    def _bit_node(self, a, new_b, stuck, h):
+        p = self.p
+        N, w = self.N, self.w
+        wc = p["side_friction.transition_speed"]
+        zeta = self.zeta
         alpha_bit = a[N - 1]
         zN = zeta[N - 1]
         dN = self.node_damping[N]
@@ -383,8 +424,8 @@ class Reference:
         cb = p["bit.viscous_damping"] if model == 1 else 0.0
         w_bit_old = w[N]
         if IB > 0.0:
-            M = IB / dt + zN / 2.0 + dN + cb
-            R = IB * w_bit_old / dt + 0.5 * (alpha_bit + self.bit_wave)
+            M = IB / h + zN / 2.0 + dN + cb
+            R = IB * w_bit_old / h + 0.5 * (alpha_bit + self.bit_wave)
         else:
             M = zN + dN + cb
             R = alpha_bit
@@ -411,42 +452,30 @@ class Reference:
             Q_bit = _sgn(omN) * WR * (mu_c + (mu_s - mu_c) * math.exp(-p["bit.friction_decay"] * u))
         else:
             Q_bit = 0.0
-        Q_side_bit = QN - Q_bit
         bit_torque = cb * omN + Q_bit
         new_b[N - 1] = alpha_bit - 2.0 * zN * omN
-        bit_wave = alpha_bit - zN * omN
+        self.bit_wave = alpha_bit - zN * omN
         stuck[N] = stN
-
-        # ---- commit ---------------------------------------------------------------------------
-        new_w = np.empty(N + 1)
-        new_w[0] = om0
-        new_w[1:-1] = w_int
-        new_w[N] = omN
-        self.top_angle += dt * (w_top_old + om0) / 2.0
-        self.bit_angle += dt * (w_bit_old + omN) / 2.0
-        self.a, self.b, self.w = new_a, new_b, new_w
-        self.top_wave, self.bit_wave = top_wave, bit_wave
-        self.n += 1
-        self._stuck = stuck
-        self._out = dict(top_torque=top_torque, bit_torque=bit_torque,
-                         side=float(Q0 + self._q_interior.sum() + Q_side_bit), bit_stuck=stN)
+        self.bit_angle += h * (w_bit_old + omN) / 2.0
+        self._omN, self._bit_torque, self._q_bit = omN, bit_torque, QN - Q_bit
 
     # --------------------------------------------------------------- outputs
     def energy(self):
         """string.energy of docs/numerics.md ("Energy").
 
-        Waves: Σ dt(a² + b²)/(4ζ).  A lumped inertia I stores ½·I·(ω + u·dt/(2I))² with u the torque
+        Waves: Σ dt(a² + b²)/(2ζ) (one of a, b is 0 in each segment).  A lumped inertia I stores
+        ½·I·(ω + u·h/(2I))², h = 2·dt the time between its updates, with u the torque
         driving it through the waves (τ_m − τ_top,w for the top drive, only in topdrive.mode 0 where
         the top drive is an inertia; τ_bit,w for the bit) — the quantity the trapezoidal rule
         conserves, which differs from ½Iω² by O(dt).
         """
         p, dt = self.p, self.dt
-        e = float(np.sum(dt * (self.a ** 2 + self.b ** 2) / (4.0 * self.zeta)))
+        e = float(np.sum(dt * (self.a ** 2 + self.b ** 2) / (2.0 * self.zeta)))
 
         def lumped(inertia, omega, u):
             if inertia <= 0.0:
                 return 0.0
-            v = omega + u * dt / (2.0 * inertia)
+            v = omega + u * 2.0 * dt / (2.0 * inertia)
             return 0.5 * inertia * v * v
 
         if p["topdrive.mode"] == 0:
@@ -454,19 +483,55 @@ class Reference:
                         self.inputs["topdrive.motor_torque"] - self.top_wave)
         return e + lumped(p["bit.inertia"], self.w[self.N], self.bit_wave)
 
+    def _ahead(self):
+        """Provisional updates of the end nodes inactive at this step, one step ahead, from the waves already on
+        their way and the inputs held now; the state is left as it was (docs/numerics.md, "One sublattice")."""
+        N, h = self.N, 2.0 * self.dt
+        keep = dict(top_wave=self.top_wave, bit_wave=self.bit_wave, top_angle=self.top_angle,
+                    bit_angle=self.bit_angle, _stuck=self._stuck.copy())
+        top = bit = None
+        scratch_a, scratch_b, stuck = np.zeros_like(self.a), np.zeros_like(self.b), self._stuck.copy()
+        if self.n == 0:  # the initial state is reported as it is
+            return None, None
+        if self.n % 2 == 1:  # top inactive
+            pending = self.top_pending
+            self._top_node(self.a, self.b, scratch_a, stuck, h)
+            self.top_pending = pending
+            top = (self._om0, self._top_torque, self._q_top, self.top_angle)
+        if (N + self.n) % 2 == 1:  # bit inactive
+            self._bit_node(self.a, scratch_b, stuck, h)
+            bit = (self._omN, self._bit_torque, self._q_bit, self.bit_angle)
+        for k, v in keep.items():
+            setattr(self, k, v)
+        return top, bit
+
     def outputs(self):
         o = self._out
+        N = self.N
+        saved = (self._om0 if hasattr(self, "_om0") else None, self._top_torque, self._q_top,
+                 self._omN if hasattr(self, "_omN") else None, self._bit_torque, self._q_bit)
+        top, bit = self._ahead()
+        self._om0, self._top_torque, self._q_top, self._omN, self._bit_torque, self._q_bit = saved
+        w_top, tau_top, q_top, th_top = float(self.w[0]), float(o["top_torque"]), self._q_top, self.top_angle
+        w_bit, tau_bit, q_bit, th_bit = float(self.w[N]), float(o["bit_torque"]), self._q_bit, self.bit_angle
+        if top is not None:  # the mean of the last and the provisional next update
+            w_top, tau_top, q_top, th_top = (0.5 * (w_top + top[0]), 0.5 * (tau_top + top[1]), 0.5 * (q_top + top[2]),
+                                             0.5 * (th_top + top[3]))
+        if bit is not None:
+            w_bit, tau_bit, q_bit, th_bit = (0.5 * (w_bit + bit[0]), 0.5 * (tau_bit + bit[1]), 0.5 * (q_bit + bit[2]),
+                                             0.5 * (th_bit + bit[3]))
+        side = float(q_top + self._q_interior.sum() + q_bit)
         return {
-            "topdrive.speed": float(self.w[0]),
-            "topdrive.torque": float(o["top_torque"]),
-            "bit.speed": float(self.w[self.N]),
-            "bit.torque": float(o["bit_torque"]),
-            "topdrive.angle": self.top_angle,
-            "bit.angle": self.bit_angle,
-            "string.twist": self.top_angle - self.bit_angle,
-            "side_friction.torque": o["side"],
-            "string.stuck_fraction": float(np.mean(self._stuck)),
-            "bit.stuck": 1.0 if o["bit_stuck"] else 0.0,
+            "topdrive.speed": w_top,
+            "topdrive.torque": tau_top,
+            "bit.speed": w_bit,
+            "bit.torque": tau_bit,
+            "topdrive.angle": th_top,
+            "bit.angle": th_bit,
+            "string.twist": th_top - th_bit,
+            "side_friction.torque": side,
+            "string.stuck_fraction": float(np.mean(self.w == 0.0)),
+            "bit.stuck": 1.0 if w_bit == 0.0 else 0.0,
             "string.energy": self.energy(),
         }
 

@@ -34,7 +34,10 @@ def run(case, cls, ratio):
     return s
 
 
-@pytest.mark.parametrize("ratio", [0.5, 0.9])
+# μ_d/μ_s = 0.5 is left out: there the stiff-controlled case is bistable (a decaying oscillation at 10, 5 and
+# 1.25 m cells, sustained stick-slip at 2.5 m on the one-sublattice scheme of docs/numerics.md), so which
+# attractor a run reaches depends on the grid, not on the controller.
+@pytest.mark.parametrize("ratio", [0.9])
 def test_stiff_keeps_stick_slip_ztorque_removes_it_tuned_pi_reduces_it(case, ratio):
     stiff = run(case, C.StiffPI, ratio)
     soft = run(case, C.SoftTorque, ratio)

@@ -45,13 +45,14 @@ def test_axial_grid_keeps_impedances_and_travel_times():
 
 
 def test_fixed_free_string_rings_with_period_four_travel_times():
-    """Block held, bit off bottom (free), no damping: a one-step hoist pulse rings with period 4·n_a·dt."""
+    """Block held, bit off bottom (free), no damping: a two-step hoist pulse (one update of the top node, which
+    is active every second step) rings with period 4·n_a·dt."""
     params = {"axial.enabled": 1, "topdrive.mode": 1, "bha.length": 0.0, "pipe.length": 1500.0}
     core = _core.Core(params)
     dt = core.dt
     n_a = core.grid()["axial"]["segments"]
     steps = 12 * n_a
-    res = core.run(steps * dt, dt, {"hoist.velocity": ([0.0, dt, dt * 1.000001], [1.0, 1.0, 0.0])})
+    res = core.run(steps * dt, dt, {"hoist.velocity": ([0.0, 2 * dt, 2 * dt * 1.000001], [1.0, 1.0, 0.0])})
     v = np.asarray(res["bit.rate_of_penetration"])
     assert np.abs(v).max() > 1.0  # the pulse arrives, doubled at the free end
     period = 4 * n_a
@@ -67,7 +68,7 @@ def test_lossless_axial_string_keeps_its_wave_energy_exactly():
     sim = ds.Simulator(params)
     v = 0.1
     sim.set_inputs({"hoist.velocity": v})
-    steps = sim.advance_to(0.05)
+    steps = sim.advance_to(2 * math.floor(0.025 / sim.dt) * sim.dt)  # an even number: the top is active every second step
     sim.set_inputs({"hoist.velocity": 0.0})
     sim.advance_to(0.06)
     energies = []

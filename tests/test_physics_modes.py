@@ -11,7 +11,7 @@ def free_vibration(params, seconds):
     core = _core.Core(params)
     state = core.get_state()
     down = np.zeros(len(state.down))
-    down[len(down) // 3] = 1000.0
+    down[2 * (len(down) // 6)] = 1000.0  # an even segment: the lattice carries α there at step 0
     core.set_state(state.with_waves(down=down))
     res = core.run(seconds, core.dt)
     return res["bit.speed"], core.dt
@@ -43,7 +43,7 @@ def test_multi_section_string_matches_transfer_matrices():
     core = _core.Core(params, sections=sections)
     state = core.get_state()
     down = np.zeros(len(state.down))
-    down[len(down) // 3] = 1000.0
+    down[2 * (len(down) // 6)] = 1000.0  # an even segment: the lattice carries α there at step 0
     core.set_state(state.with_waves(down=down))
     res = core.run(400.0, core.dt)
     measured = spectral_peaks(res["bit.speed"], core.dt, exact_hz)

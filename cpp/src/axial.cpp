@@ -7,6 +7,7 @@
 #include "drillstring/coupled_friction.hpp"
 #include "drillstring/errors.hpp"
 #include "drillstring/friction.hpp"
+#include "drillstring/wave.hpp"
 
 namespace drillstring {
 namespace {
@@ -91,7 +92,7 @@ double solve_piecewise(double M, double R, double k, double v_star, double offse
 }  // namespace
 
 bool AxialState::operator==(const AxialState& o) const {
-    return down == o.down && up == o.up && speed == o.speed && bit_position == o.bit_position &&
+    return down == o.down && up == o.up && speed == o.speed && reaction == o.reaction && bit_position == o.bit_position &&
            top_position == o.top_position && hook_load == o.hook_load && bit_weight == o.bit_weight &&
            depth_of_cut == o.depth_of_cut && cutting_delay == o.cutting_delay && contact_force == o.contact_force &&
            bit_torque_capacity == o.bit_torque_capacity && side_friction == o.side_friction &&
@@ -164,37 +165,38 @@ AxialState initial_axial_state(const AxialGrid& g) {
         s.up[j] = force;
     }
     s.speed.assign(g.nodes(), 0.0);
+    s.reaction.assign(g.nodes(), 0.0);
     s.hook_load = g.total_weight;
     return s;
 }
 
-void update_axial_interior(const AxialGrid& g, double* A, double* B, double* speed, double* reaction,
-                           const AxialContact* contact) {
-    const std::size_t n = g.segments;
-    if (contact) {  // the coupled law, all interior nodes in one batch (coupled_friction.hpp)
+void update_axial_interior(const AxialGrid& g, double* c, double* speed, double* reaction, std::int64_t n,
+                           unsigned shift, const AxialContact* contact) {
+    const std::size_t segs = g.segments, j0 = first_active(1, n, shift);
+    if (contact) {  // the coupled law, all active interior nodes in one batch (coupled_friction.hpp)
         double* R = contact->scratch->R.data();
-        for (std::size_t j = 1; j < n; ++j) R[j] = A[j] - B[j] + g.node_weight[j];
-        solve_coupled_nodes(*contact->law, 1, n, contact->cross, speed, *contact->scratch, speed);
-        solve_joints(*contact->law, *contact->joints, true, R, contact->cross, speed);
-        for (std::size_t j = 1; j < n; ++j) {
-            const double alpha = A[j], beta = B[j], vj = speed[j];
+        for (std::size_t j = j0; j < segs; j += 2) R[j] = c[j - 1] - c[j] + g.node_weight[j];
+        solve_coupled_nodes(*contact->law, j0, segs, 2, contact->cross, speed, *contact->scratch, speed);
+        solve_joints(*contact->law, *contact->joints, true, R, contact->cross, speed, n, shift);
+        for (std::size_t j = j0; j < segs; j += 2) {
+            const double alpha = c[j - 1], beta = c[j], vj = speed[j];
             reaction[j] = R[j] - contact->law->M[j] * vj;
-            A[j] = beta + 2.0 * g.seg_impedance[j] * vj;
-            B[j] = alpha - 2.0 * g.seg_impedance[j - 1] * vj;
+            c[j - 1] = alpha - 2.0 * g.seg_impedance[j - 1] * vj;
+            c[j] = beta + 2.0 * g.seg_impedance[j] * vj;
         }
         return;
     }
-    for (std::size_t j = 1; j < n; ++j) {
+    for (std::size_t j = j0; j < segs; j += 2) {
         const double za = g.seg_impedance[j - 1], zb = g.seg_impedance[j];
-        const double alpha = A[j], beta = B[j];
+        const double alpha = c[j - 1], beta = c[j];
         const double cs = g.node_static[j], cd = g.node_dynamic[j];
         const double M = za + zb + g.node_viscous[j];
         const double R = alpha - beta + g.node_weight[j];
         const double v = cs > 0.0 ? coulomb_node_speed(R, cs, cd, coulomb_constants(cs, cd, M, 0.0), speed[j]) : R / M;
         speed[j] = v;
         reaction[j] = R - M * v;
-        A[j] = beta + 2.0 * zb * v;
-        B[j] = alpha - 2.0 * za * v;
+        c[j - 1] = alpha - 2.0 * za * v;
+        c[j] = beta + 2.0 * zb * v;
     }
 }
 
@@ -208,7 +210,8 @@ AxialEndResult solve_axial_top(const Parameters& p, const AxialGrid& g, const In
         const double M = z + d, R = w - in.hook_force - beta_in;
         if (contact) {
             r.v = solve_coupled_node(M, R, cs, cd, contact->omega_c * contact->radius[0], 1.0, contact->cross[0],
-                                     v_prev).omega;
+                                     v_prev, contact->law->stick_band)
+                      .omega;
         } else {
             r.v = cs > 0.0 ? coulomb_node_speed(R, cs, cd, coulomb_constants(cs, cd, M, 0.0), v_prev) : R / M;
         }
@@ -217,7 +220,7 @@ AxialEndResult solve_axial_top(const Parameters& p, const AxialGrid& g, const In
     } else {
         r.v = in.hoist_velocity;
         const double q = contact ? coupled_sliding_reaction(r.v, cs, cd, contact->omega_c * contact->radius[0], 1.0,
-                                                            contact->cross[0])
+                                                            contact->cross[0], contact->law->stick_band)
                          : r.v == 0.0 ? 0.0 : sign_of(r.v) * cd;
         r.force = w - beta_in - z * r.v - q - d * r.v;  // the hook holds the top half-cell and the string below
         r.side_friction = q;
@@ -283,7 +286,10 @@ AxialBitResult solve_axial_bit(const Parameters& p, const AxialGrid& g, double a
         if (cross.speed != 0.0) {
             const double s = std::sqrt(cross.speed * cross.speed + v_prev * v_prev);
             double slope = 0.0;
-            drag = side_sliding_torque(s, g.node_static[n], c_side, coupling->omega_c * coupling->radius[n], slope) / s;
+            const double v_c = coupling->omega_c * coupling->radius[n];
+            const double f = coupling->law->stick_band ? (s > v_c ? c_side : g.node_static[n])
+                                                       : side_sliding_torque(s, g.node_static[n], c_side, v_c, slope);
+            drag = f / s;
             c_side = 0.0;
         } else {
             c_side *= disc_remainder(cross.share);

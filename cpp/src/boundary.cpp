@@ -6,10 +6,20 @@
 namespace drillstring {
 namespace {
 
-// Side friction only (an end node's half-cell): the closed-form law of friction.hpp, or the coupled law.
+bool uses_stick_band(const Parameters& p) {
+    return p.side_friction_model == static_cast<int>(SideFrictionModel::StickBand) &&
+           p.side_friction_transition_speed > 0.0;
+}
+
+// Side friction only (an end node's half-cell): the closed-form laws of friction.hpp, or the coupled law.
 NodeSolution side_friction_node(double M, double R, double c_s, double c_d, double omega_prev, double omega_c,
-                                const EndContact* contact) {
-    if (contact) return solve_coupled_node(M, R, c_s, c_d, omega_c, contact->radius, *contact->cross, omega_prev);
+                                bool band, const EndContact* contact) {
+    if (contact)
+        return solve_coupled_node(M, R, c_s, c_d, omega_c, contact->radius, *contact->cross, omega_prev, band);
+    if (band) {
+        const double omega = band_node_speed(R, c_s, c_d, 1.0 / M, omega_c, omega_prev);
+        return {omega, band_reaction(R, omega, M, c_s, c_d, omega_c)};
+    }
     const double omega = coulomb_node_speed(R, c_s, c_d, coulomb_constants(c_s, c_d, M, omega_c), omega_prev);
     if (omega == 0.0) return {0.0, R};
     double slope = 0.0;
@@ -23,14 +33,16 @@ EndNodeResult solve_top(const Parameters& p, const Grid& g, const Inputs& in, do
     const double z = g.seg_impedance.front();
     const double d = g.node_viscous.front(), c_s = g.node_static.front(), c_d = g.node_dynamic.front();
     const double omega_c = p.side_friction_transition_speed;
+    const bool band = uses_stick_band(p);
     EndNodeResult r{};
     switch (static_cast<TopDriveMode>(p.topdrive_mode)) {
         case TopDriveMode::MotorTorque: {
             const double I = p.topdrive_inertia;
-            const double M = I > 0.0 ? I / g.dt + 0.5 * z + d : z + d;
-            const double R = I > 0.0 ? I * omega_prev / g.dt + in.motor_torque - 0.5 * (beta_in + wave_torque_prev)
+            const double h = g.update_interval();
+            const double M = I > 0.0 ? I / h + 0.5 * z + d : z + d;
+            const double R = I > 0.0 ? I * omega_prev / h + in.motor_torque - 0.5 * (beta_in + wave_torque_prev)
                                      : in.motor_torque - beta_in;
-            const NodeSolution s = side_friction_node(M, R, c_s, c_d, omega_prev, omega_c, contact);
+            const NodeSolution s = side_friction_node(M, R, c_s, c_d, omega_prev, omega_c, band, contact);
             r.omega = s.omega;
             r.wave_torque = beta_in + z * s.omega;
             r.torque = r.wave_torque + s.reaction + d * s.omega;
@@ -39,8 +51,12 @@ EndNodeResult solve_top(const Parameters& p, const Grid& g, const Inputs& in, do
         }
         case TopDriveMode::PrescribedSpeed: {
             r.omega = in.speed_command;
-            const double q = contact ? coupled_sliding_reaction(r.omega, c_s, c_d, omega_c, contact->radius, *contact->cross)
-                             : in.speed_command == 0.0 ? 0.0 : sign_of(in.speed_command) * c_d;
+            // A prescribed speed slides (band: against C_s below ω_c).
+            const double q = contact ? coupled_sliding_reaction(r.omega, c_s, c_d, omega_c, contact->radius,
+                                                                *contact->cross, band)
+                             : r.omega == 0.0 ? 0.0
+                             : band ? sign_of(r.omega) * (std::abs(r.omega) > omega_c ? c_d : c_s)
+                                    : sign_of(r.omega) * c_d;
             r.wave_torque = beta_in + z * r.omega;
             r.torque = r.wave_torque + q + d * r.omega;
             r.side_friction = q;
@@ -50,7 +66,7 @@ EndNodeResult solve_top(const Parameters& p, const Grid& g, const Inputs& in, do
             const double ca = p.topdrive_coupling_damping;
             const double M = z + d + ca;
             const double R = ca * in.speed_command - beta_in;
-            const NodeSolution s = side_friction_node(M, R, c_s, c_d, omega_prev, omega_c, contact);
+            const NodeSolution s = side_friction_node(M, R, c_s, c_d, omega_prev, omega_c, band, contact);
             r.omega = s.omega;
             r.wave_torque = beta_in + z * s.omega;
             r.torque = ca * (in.speed_command - s.omega);
@@ -82,8 +98,9 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
         c_d_side *= scale;
     }
     const double I = p.bit_inertia, c_b = law.viscous();
-    const double M = I > 0.0 ? I / g.dt + 0.5 * z + d + c_b : z + d + c_b;
-    const double R = I > 0.0 ? I * omega_prev / g.dt + 0.5 * (alpha_in + wave_torque_prev) : alpha_in;
+    const double h = g.update_interval();
+    const double M = I > 0.0 ? I / h + 0.5 * z + d + c_b : z + d + c_b;
+    const double R = I > 0.0 ? I * omega_prev / h + 0.5 * (alpha_in + wave_torque_prev) : alpha_in;
     const double c_s_bit = law.static_capacity(in);
     const double omega_c = p.side_friction_transition_speed;
     auto side_torque = [&](double u, double& slope) {
@@ -98,9 +115,45 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
         slope += side_slope;
         return side + bit;
     };
-    const double f0 = (smooth_side ? 0.0 : omega_c > 0.0 ? c_s_side : c_d_side) + law.sliding_at_zero(in);
-    const NodeSolution s = solve_node(M, R, c_s_side + c_s_bit, f0, c_d_side + law.sliding_floor(in), f, omega_prev,
-                                      std::abs(omega_prev));
+    NodeSolution s;
+    if (uses_stick_band(p)) {
+        // The stick band on the side half-cell (on the contact speed while the bit end moves axially), beside
+        // the bit law: C_s·(direction) in the band, C_d beyond; see solve_band_node.
+        const double k = contact ? contact->radius : 1.0;
+        const double w = smooth_side ? std::abs(contact->cross->speed) : 0.0;
+        auto side_const = [&](double u, double cap) {
+            if (!smooth_side) return cap;
+            const double ku = k * u;
+            return cap * ku / std::sqrt(ku * ku + w * w);
+        };
+        auto contact_speed = [&](double u) {
+            const double ku = k * u;
+            return std::sqrt(ku * ku + w * w);
+        };
+        auto f_band = [&](double u, double& slope) {
+            double side_slope = 0.0;
+            const double side = smooth_side ? coupled_smooth_reaction(u, c_s_smooth, c_s_smooth, 0.0, k, w, side_slope)
+                                            : side_const(u, c_s_side);
+            const double bit = law.sliding_torque(u, in, slope);
+            slope += side_slope;
+            return side + bit;
+        };
+        auto f_out = [&](double u, double& slope) {
+            double side_slope = 0.0;
+            const double side = smooth_side ? coupled_smooth_reaction(u, c_d_smooth, c_d_smooth, 0.0, k, w, side_slope)
+                                            : side_const(u, c_d_side);
+            const double bit = law.sliding_torque(u, in, slope);
+            slope += side_slope;
+            return side + bit;
+        };
+        const double floor_bit = law.sliding_floor(in);
+        s = solve_band_node(M, R, c_s_side + c_s_bit, true, (smooth_side ? 0.0 : c_s_side) + floor_bit,
+                            (smooth_side ? 0.0 : c_d_side) + floor_bit, f_band, f_out, contact_speed, k * omega_c, omega_prev);
+    } else {
+        const double f0 = (smooth_side ? 0.0 : omega_c > 0.0 ? c_s_side : c_d_side) + law.sliding_at_zero(in);
+        s = solve_node(M, R, c_s_side + c_s_bit, f0, c_d_side + law.sliding_floor(in), f, omega_prev,
+                       std::abs(omega_prev));
+    }
     double q_bit;
     if (s.omega == 0.0) {
         const double cap = c_s_side + c_s_bit;  // share the reaction by static capacity

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "clones.hpp"
+#include "drillstring/wave.hpp"
 
 namespace drillstring {
 namespace {
@@ -61,12 +62,12 @@ CoupledNodeLaw node_law(const std::vector<double>& M, const std::vector<double>&
 // Three Newton steps on g(y) = M·y + f(s)·k·y/s − |R| for every node of [j0, j1), as in solve_coupled_node but
 // without its early exit, so the loop has no branches; the size of the last step goes to `step` (infinite
 // where the step left the bracket or the slope was not positive).
-DS_CLONES void smooth_newton(std::size_t j0, std::size_t j1, const double* __restrict M, const double* __restrict cs,
+DS_CLONES void smooth_newton(std::size_t j0, std::size_t j1, std::size_t stride, const double* __restrict M, const double* __restrict cs,
                              const double* __restrict cd, const double* __restrict kk, const double* __restrict tr,
                              const double* __restrict drop, const double* __restrict R, const double* __restrict w,
                              const double* __restrict x_prev, double* __restrict y_out, double* __restrict step_out) {
     constexpr double inf = std::numeric_limits<double>::infinity();
-    for (std::size_t j = j0; j < j1; ++j) {
+    for (std::size_t j = j0; j < j1; j += stride) {
         const double r = std::abs(R[j]), m = M[j], k = kk[j], ww = w[j] * w[j], v_c = tr[j] * k;
         double lo = 0.0, hi = r / m;
         const double xp = std::abs(x_prev[j]);
@@ -118,16 +119,20 @@ FrictionCoupling build_friction_coupling(const Parameters& p, const Grid& g, con
     c.axial_at_torsion = locate(g.node_depth, a.node_depth);
     c.torsion_at_axial = locate(a.node_depth, g.node_depth);
     const double wc = p.side_friction_transition_speed;
+    const bool band = p.side_friction_model == static_cast<int>(SideFrictionModel::StickBand) && wc > 0.0;
     std::vector<double> m_t(g.nodes(), 0.0), m_a(a.nodes(), 0.0), tr_a(a.nodes());
     for (std::size_t j = 1; j < g.segments; ++j) m_t[j] = g.seg_impedance[j - 1] + g.seg_impedance[j] + g.node_viscous[j];
     for (std::size_t j = 1; j < a.segments; ++j) m_a[j] = a.seg_impedance[j - 1] + a.seg_impedance[j] + a.node_viscous[j];
     for (std::size_t j = 0; j < a.nodes(); ++j) tr_a[j] = wc * c.axial_radius[j];
     c.torsion_law = node_law(m_t, g.node_static, g.node_dynamic, c.torsion_radius, std::vector<double>(g.nodes(), wc));
     c.axial_law = node_law(m_a, a.node_static, a.node_dynamic, std::vector<double>(a.nodes(), 1.0), tr_a);
+    c.torsion_law.stick_band = c.axial_law.stick_band = band;
+
     // Section joints (both grids have a node at each): the half-cells above and below with their own radii.
     auto joint = [&](std::size_t j, std::size_t k, const std::vector<double>& cs, const std::vector<double>& cs_above,
                      const std::vector<double>& cd, const std::vector<double>& cd_above, double cross_radius) {
-        return JointContact{j,
+        return JointContact{band,
+                            j,
                             {cs_above[j], cs[j] - cs_above[j]},
                             {cd_above[j], cd[j] - cd_above[j]},
                             {0.5 * secs[k - 1].outer_diameter, 0.5 * secs[k].outer_diameter},
@@ -145,17 +150,36 @@ FrictionCoupling build_friction_coupling(const Parameters& p, const Grid& g, con
 }
 
 NodeSolution solve_coupled_node(double M, double R, double c_s, double c_d, double omega_c, double k,
-                                const CrossMotion& cross, double x_prev) {
+                                const CrossMotion& cross, double x_prev, bool band) {
     if (cross.speed == 0.0) {  // the other component at rest: what its reaction leaves of the disc
         const double scale = disc_remainder(cross.share);
         const double cs = scale * c_s, cd = scale * c_d;
+        if (band) {
+            const double x = band_node_speed(R, cs, cd, 1.0 / M, omega_c, x_prev);
+            return {x, band_reaction(R, x, M, cs, cd, omega_c)};
+        }
         const double x = coulomb_node_speed(R, cs, cd, coulomb_constants(cs, cd, M, omega_c), x_prev);
         if (x == 0.0) return {0.0, R};
         double slope = 0.0;
         return {x, sign_of(x) * side_sliding_torque(std::abs(x), cs, cd, omega_c, slope)};
     }
     if (R == 0.0) return {0.0, 0.0};
-    const ContactPart part{c_s, c_d, omega_c, k, std::abs(cross.speed)};
+    const double w = std::abs(cross.speed);
+    if (band) {
+        // The contact slides (the other component moves): C_s while the contact speed is in the band, C_d beyond;
+        // both branches smooth, the hysteresis as in friction.hpp.
+        const ContactPart in_part{c_s, c_s, 0.0, k, w}, out_part{c_d, c_d, 0.0, k, w};
+        const double v_c = k * omega_c;
+        auto contact_speed = [&](double x) { return std::sqrt(k * k * x * x + w * w); };
+        const double x_out = solve_smooth_parts(M, R, &out_part, 1, x_prev);
+        const bool out_ok = contact_speed(x_out) >= v_c;
+        const bool prev_beyond = x_prev * R > 0.0 && contact_speed(x_prev) > v_c;
+        if (out_ok && prev_beyond) return {x_out, R - M * x_out};
+        const double x_in = solve_smooth_parts(M, R, &in_part, 1, x_prev);
+        if (contact_speed(x_in) <= v_c || !out_ok) return {x_in, R - M * x_in};
+        return {x_out, R - M * x_out};
+    }
+    const ContactPart part{c_s, c_d, omega_c, k, w};
     const double x = solve_smooth_parts(M, R, &part, 1, x_prev);
     return {x, R - M * x};  // the node balance gives the reaction
 }
@@ -191,23 +215,56 @@ double solve_smooth_parts(double M, double R, const ContactPart* parts, std::siz
 }
 
 void solve_joints(const CoupledNodeLaw& law, const std::vector<JointContact>& joints, bool axial, const double* R,
-                  const CrossMotion* cross, double* x) {
+                  const CrossMotion* cross, double* x, std::int64_t n, unsigned shift) {
     for (const JointContact& jc : joints) {
         const std::size_t j = jc.node;
-        if (cross[j].speed == 0.0) continue;  // at rest: the batch's law with the joint's total capacities
+        if (!active_at(j, n, shift) || cross[j].speed == 0.0) continue;  // at rest: the batch's law with the joint's total capacities
         ContactPart parts[2];
         for (int h = 0; h < 2; ++h) {
             const double r = jc.radius[h], w = std::abs(cross[j].speed);
             parts[h] = axial ? ContactPart{jc.c_s[h], jc.c_d[h], jc.omega_c * r, 1.0, w / jc.cross_radius * r}
                              : ContactPart{jc.c_s[h], jc.c_d[h], jc.omega_c, r, w};
         }
-        x[j] = solve_smooth_parts(law.M[j], R[j], parts, 2, x[j]);
+        if (!jc.stick_band) {
+            x[j] = solve_smooth_parts(law.M[j], R[j], parts, 2, x[j]);
+            continue;
+        }
+        // The stick band per half-cell: each part's branch from its contact speed at the previous speed, then
+        // re-solved while a part's branch is inconsistent with the new speed (a few passes at most).
+        auto contact_speed = [](const ContactPart& q, double xx) { return std::sqrt(q.k * q.k * xx * xx + q.w * q.w); };
+        bool beyond[2];
+        for (int h = 0; h < 2; ++h) beyond[h] = contact_speed(parts[h], x[j]) >= parts[h].k * parts[h].omega_c;
+        double xn = x[j];
+        for (int pass = 0; pass < 4; ++pass) {
+            ContactPart fixed[2];
+            for (int h = 0; h < 2; ++h) {
+                const double f = beyond[h] ? parts[h].c_d : parts[h].c_s;
+                fixed[h] = ContactPart{f, f, 0.0, parts[h].k, parts[h].w};
+            }
+            xn = solve_smooth_parts(law.M[j], R[j], fixed, 2, x[j]);
+            bool changed = false;
+            for (int h = 0; h < 2; ++h) {
+                const bool b = contact_speed(parts[h], xn) >= parts[h].k * parts[h].omega_c;
+                // Hysteresis: a part leaves its branch only when the branch is inconsistent.
+                if (beyond[h] && !b) { beyond[h] = false; changed = true; }
+                else if (!beyond[h] && b) { beyond[h] = true; changed = true; }
+            }
+            if (!changed) break;
+        }
+        x[j] = xn;
     }
 }
 
-double coupled_sliding_reaction(double x, double c_s, double c_d, double omega_c, double k, const CrossMotion& cross) {
+double coupled_sliding_reaction(double x, double c_s, double c_d, double omega_c, double k, const CrossMotion& cross,
+                                bool band) {
     if (x == 0.0) return 0.0;
     double slope = 0.0;
+    if (band) {  // a prescribed speed: C_s while the contact speed is in the band, C_d beyond
+        const double scale = cross.speed == 0.0 ? disc_remainder(cross.share) : 1.0;
+        const double s = std::sqrt(k * k * x * x + cross.speed * cross.speed);
+        const double f = scale * (s >= k * omega_c ? c_d : c_s);
+        return cross.speed == 0.0 ? sign_of(x) * f : f * k * x / s;
+    }
     if (cross.speed == 0.0) {
         const double scale = disc_remainder(cross.share);
         return sign_of(x) * side_sliding_torque(std::abs(x), scale * c_s, scale * c_d, omega_c, slope);
@@ -215,15 +272,22 @@ double coupled_sliding_reaction(double x, double c_s, double c_d, double omega_c
     return sign_of(x) * coupled_smooth_reaction(std::abs(x), c_s, c_d, omega_c, k, std::abs(cross.speed), slope);
 }
 
-void solve_coupled_nodes(const CoupledNodeLaw& law, std::size_t j0, std::size_t j1, const CrossMotion* cross,
-                         const double* x_prev, CoupledScratch& scratch, double* x) {
+void solve_coupled_nodes(const CoupledNodeLaw& law, std::size_t j0, std::size_t j1, std::size_t stride,
+                         const CrossMotion* cross, const double* x_prev, CoupledScratch& scratch, double* x) {
     double* R = scratch.R.data();
     double* w = scratch.w.data();
-    for (std::size_t j = j0; j < j1; ++j) w[j] = cross[j].speed;
-    smooth_newton(j0, j1, law.M.data(), law.c_s.data(), law.c_d.data(), law.k.data(), law.transition.data(),
+    if (law.stick_band) {  // the band's branches need the scalar solve at every node
+        for (std::size_t j = j0; j < j1; j += stride)
+            x[j] = solve_coupled_node(law.M[j], R[j], law.c_s[j], law.c_d[j], law.transition[j], law.k[j], cross[j],
+                                      x_prev[j], true)
+                       .omega;
+        return;
+    }
+    for (std::size_t j = j0; j < j1; j += stride) w[j] = cross[j].speed;
+    smooth_newton(j0, j1, stride, law.M.data(), law.c_s.data(), law.c_d.data(), law.k.data(), law.transition.data(),
                   law.drop.data(), R, w, x_prev, scratch.y.data(), scratch.step.data());
     constexpr double kConverged = 1e-9;  // as solve_coupled_node: exact to round-off past this step
-    for (std::size_t j = j0; j < j1; ++j) {
+    for (std::size_t j = j0; j < j1; j += stride) {
         const double y = scratch.y[j];
         if (w[j] != 0.0 && R[j] != 0.0 && scratch.step[j] <= kConverged * y) {
             x[j] = std::copysign(y, R[j]);
@@ -236,17 +300,17 @@ void solve_coupled_nodes(const CoupledNodeLaw& law, std::size_t j0, std::size_t 
     }
 }
 
-void update_interior_coupled(const Grid& g, const FrictionCoupling& c, double* A, double* B, double* speed,
-                             const CrossMotion* cross, CoupledScratch& scratch) {
-    const std::size_t n = g.segments;
+void update_interior_coupled(const Grid& g, const FrictionCoupling& c, double* lattice, double* speed,
+                             const CrossMotion* cross, CoupledScratch& scratch, std::int64_t n) {
+    const std::size_t segs = g.segments, j0 = first_active(1, n);
     double* R = scratch.R.data();
-    for (std::size_t j = 1; j < n; ++j) R[j] = A[j] - B[j];
-    solve_coupled_nodes(c.torsion_law, 1, n, cross, speed, scratch, speed);
-    solve_joints(c.torsion_law, c.torsion_joints, false, R, cross, speed);
-    for (std::size_t j = 1; j < n; ++j) {
-        const double alpha = A[j], beta = B[j], omega = speed[j];
-        A[j] = beta + 2.0 * g.seg_impedance[j] * omega;
-        B[j] = alpha - 2.0 * g.seg_impedance[j - 1] * omega;
+    for (std::size_t j = j0; j < segs; j += 2) R[j] = lattice[j - 1] - lattice[j];
+    solve_coupled_nodes(c.torsion_law, j0, segs, 2, cross, speed, scratch, speed);
+    solve_joints(c.torsion_law, c.torsion_joints, false, R, cross, speed, n, 0);
+    for (std::size_t j = j0; j < segs; j += 2) {
+        const double alpha = lattice[j - 1], beta = lattice[j], omega = speed[j];
+        lattice[j - 1] = alpha - 2.0 * g.seg_impedance[j - 1] * omega;
+        lattice[j] = beta + 2.0 * g.seg_impedance[j] * omega;
     }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include "drillstring/boundary.hpp"
 #include "drillstring/errors.hpp"
@@ -21,7 +22,7 @@ Simulator::Simulator(Parameters p, double start_time)
         torsion_scratch_.resize(grid_.nodes());
         axial_scratch_.resize(agrid_.nodes());
     }
-    if (axial()) axial_reaction_.assign(agrid_.nodes(), 0.0);
+    if (axial()) axial_shift_ = static_cast<unsigned>((agrid_.segments + grid_.segments) & 1u);
     for (const Section& s : params_.effective_sections())
         buoyed_weight_ += s.buoyed_weight_per_length(params_.mud_density) * std::cos(params_.well_inclination) * s.length;
     reset(start_time);
@@ -29,8 +30,8 @@ Simulator::Simulator(Parameters p, double start_time)
 
 Simulator::Simulator(const Simulator& o)
     : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_), waves_(o.waves_),
-      agrid_(o.agrid_), awaves_(o.awaves_), buoyed_weight_(o.buoyed_weight_), coupling_(o.coupling_),
-      cross_on_axial_(o.cross_on_axial_), cross_on_torsion_(o.cross_on_torsion_), axial_reaction_(o.axial_reaction_),
+      agrid_(o.agrid_), awaves_(o.awaves_), axial_shift_(o.axial_shift_), buoyed_weight_(o.buoyed_weight_),
+      coupling_(o.coupling_), cross_on_axial_(o.cross_on_axial_), cross_on_torsion_(o.cross_on_torsion_),
       torsion_contact_(o.torsion_contact_), torsion_scratch_(o.torsion_scratch_), axial_scratch_(o.axial_scratch_) {}
 
 Simulator& Simulator::operator=(const Simulator& o) {
@@ -49,16 +50,15 @@ void Simulator::reset(double start_time) {
     state_ = State{};
     state_.start_time = start_time;
     state_.inputs = held;
-    std::vector<double> down(n), up(n);
-    for (std::size_t j = 0; j < n; ++j) {  // rigid rotation, zero torque: α = ζΩ0, β = −ζΩ0
-        down[j] = grid_.seg_impedance[j] * w0;
-        up[j] = -grid_.seg_impedance[j] * w0;
-    }
-    waves_.assign(down, up);
+    state_.top_pending_motor_torque = held.motor_torque;
+    std::vector<double> c(n);
+    for (std::size_t j = 0; j < n; ++j)  // rigid rotation, zero torque: α = ζΩ0, β = −ζΩ0
+        c[j] = (active_at(j, 0) ? 1.0 : -1.0) * grid_.seg_impedance[j] * w0;
+    waves_.assign(std::move(c));
     state_.speed.assign(grid_.nodes(), w0);
     if (axial()) {
         state_.axial = initial_axial_state(agrid_);
-        awaves_.assign(state_.axial.down, state_.axial.up);
+        awaves_.assign(state_.axial.down);  // at rest α = β = P
         state_.axial.down.clear();
         state_.axial.up.clear();
         if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
@@ -69,12 +69,27 @@ void Simulator::reset(double start_time) {
     }
 }
 
+double Simulator::sent_down(std::size_t j) const {
+    // Node j active at the last step: its α is still in segment j. Otherwise node j+1 was, and it turned that α
+    // into β_out = α − 2ζ_j·ω_{j+1}.
+    if (active_at(j, state_.step)) return waves_[j];
+    return waves_[j] + 2.0 * grid_.seg_impedance[j] * state_.speed[j + 1];
+}
+
+double Simulator::sent_up(std::size_t j) const {
+    if (active_at(j, state_.step)) return waves_[j - 1];
+    return waves_[j - 1] - 2.0 * grid_.seg_impedance[j - 1] * state_.speed[j - 1];
+}
+
 double Simulator::interior_side_friction(std::size_t j) const {
-    // The node balance of wave.hpp solved for Q from the waves the last step left: the torque just above the
-    // node minus the torque just below it minus the viscous part.
+    // The node balance of wave.hpp solved for Q at the node's last update: the torque just above the node
+    // minus the torque just below it minus the viscous part. A node not yet updated (the initial state, no
+    // node solve) has none.
+    const std::int64_t last_update = active_at(j, state_.step) ? state_.step : state_.step - 1;
+    if (last_update <= 0) return 0.0;
     const double w = state_.speed[j];
-    const double above = waves_.up(j - 1) + grid_.seg_impedance[j - 1] * w;
-    const double below = waves_.down(j) - grid_.seg_impedance[j] * w;
+    const double above = sent_up(j) + grid_.seg_impedance[j - 1] * w;
+    const double below = sent_down(j) - grid_.seg_impedance[j] * w;
     return above - below - grid_.node_viscous[j] * w;
 }
 
@@ -100,7 +115,7 @@ void Simulator::torsion_as_cross() {
 
 void Simulator::axial_as_cross() {
     const std::vector<double>& v = state_.axial.speed;
-    auto share = [&](std::size_t k) { return capacity_share(axial_reaction_[k], agrid_.node_static[k]); };
+    auto share = [&](std::size_t k) { return capacity_share(state_.axial.reaction[k], agrid_.node_static[k]); };
     for (std::size_t j = 0; j < cross_on_torsion_.size(); ++j) {
         const DepthSample& at = coupling_.axial_at_torsion[j];
         CrossMotion c = cross_motion(sample_at(at, v.data()), 0.0);
@@ -111,11 +126,11 @@ void Simulator::axial_as_cross() {
     }
 }
 
-void Simulator::step_axial() {
+void Simulator::step_axial(std::int64_t step) {
     AxialState& a = state_.axial;
     const std::size_t n = agrid_.segments;
-    const double dt = grid_.dt;
-    const double v_top_old = a.speed.front(), v_bit_old = a.speed.back();
+    const double h = grid_.update_interval();
+    const bool top_on = active_at(0, step, axial_shift_), bit_on = active_at(n, step, axial_shift_);
     AxialContact contact_data{nullptr, nullptr, params_.side_friction_transition_speed, &coupling_.axial_law,
                               &coupling_.axial_joints, &axial_scratch_};
     const AxialContact* contact = nullptr;
@@ -125,38 +140,43 @@ void Simulator::step_axial() {
         contact_data.radius = coupling_.axial_radius.data();
         contact = &contact_data;
     }
-    double* A = awaves_.step_window_down();
-    double* B = awaves_.step_window_up();
-    const AxialEndResult top = solve_axial_top(params_, agrid_, state_.inputs, B[0], v_top_old, contact);
-    DelayedPosition delayed{0.0, 0.0};
-    const bool regen = params_.bit_model == static_cast<int>(BitModel::Regenerative);
-    if (regen) {
-        // φ_b at the end of the step, predicted explicitly (the torsional bit node is solved after this).
-        const double phi_end = state_.bit_angle + dt * state_.speed.back();
-        delayed = delayed_position(a, phi_end, 2.0 * kPi / params_.bit_blades, dt, state_.step + 1);
+    double* c = awaves_.data();
+    // Each active end reads and writes only its own lattice slot (c[0], c[N−1]); the interior nodes of the
+    // step do not touch it.
+    if (top_on) {
+        const double v_old = a.speed.front();
+        const AxialEndResult top = solve_axial_top(params_, agrid_, state_.inputs, c[0], v_old, contact);
+        c[0] = top.outgoing;
+        a.speed.front() = top.v;
+        a.reaction.front() = top.side_friction;
+        a.top_position += 0.5 * h * (v_old + top.v);
+        a.hook_load = top.force;
     }
-    const AxialBitResult bit =
-        solve_axial_bit(params_, agrid_, A[n], v_bit_old, a.bit_position, delayed, dt, contact);
-    update_axial_interior(agrid_, A, B, a.speed.data(), axial_reaction_.data(), contact);
-    A[0] = top.outgoing;
-    B[n] = bit.end.outgoing;
-    awaves_.finish_step();
-    a.speed.front() = top.v;
-    a.speed.back() = bit.end.v;
-    axial_reaction_.front() = top.side_friction;
-    axial_reaction_.back() = bit.end.side_friction;
+    if (bit_on) {
+        const double v_old = a.speed.back();
+        DelayedPosition delayed{0.0, 0.0};
+        if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
+            // φ_b at this update, predicted from its last one (the torsional bit node, active at the same steps,
+            // is solved after this).
+            const double phi_end = state_.bit_angle + h * state_.speed.back();
+            delayed = delayed_position(a, phi_end, 2.0 * kPi / params_.bit_blades, h, bit_update_index(step));
+        }
+        const AxialBitResult bit = solve_axial_bit(params_, agrid_, c[n - 1], v_old, a.bit_position, delayed, h, contact);
+        c[n - 1] = bit.end.outgoing;
+        a.speed.back() = bit.end.v;
+        a.reaction.back() = bit.end.side_friction;
+        a.bit_position += 0.5 * h * (v_old + bit.end.v);
+        if (params_.bit_model == static_cast<int>(BitModel::VelocityWeakening)) a.bit_position = std::min(a.bit_position, 0.0);
+        a.bit_weight = bit.end.force;
+        a.depth_of_cut = bit.depth_of_cut;
+        a.cutting_delay = delayed.delay;
+        a.contact_force = bit.end.contact;
+        a.bit_torque_capacity = bit.torque_capacity;
+    }
+    update_axial_interior(agrid_, c, a.speed.data(), a.reaction.data(), step, axial_shift_, contact);
     double friction = 0.0;
-    for (double q : axial_reaction_) friction += q;
+    for (double q : a.reaction) friction += q;
     a.side_friction = friction;
-    a.top_position += 0.5 * dt * (v_top_old + top.v);
-    a.bit_position += 0.5 * dt * (v_bit_old + bit.end.v);
-    if (params_.bit_model == static_cast<int>(BitModel::VelocityWeakening)) a.bit_position = std::min(a.bit_position, 0.0);
-    a.hook_load = top.force;
-    a.bit_weight = bit.end.force;
-    a.depth_of_cut = bit.depth_of_cut;
-    a.cutting_delay = delayed.delay;
-    a.contact_force = bit.end.contact;
-    a.bit_torque_capacity = bit.torque_capacity;
     if (contact) axial_as_cross();
 }
 
@@ -165,17 +185,20 @@ void Simulator::set_inputs(const Inputs& in) {
     state_.inputs = in;
 }
 
-EndNodeResult Simulator::solve_top_node(const double* B) const {
+EndNodeResult Simulator::solve_top_node(double beta_in) const {
+    // The top-drive inertia integrates the motor torque over both steps since its last update (the input is
+    // held over each step): their mean.
+    Inputs in = state_.inputs;
+    in.motor_torque = 0.5 * (state_.top_pending_motor_torque + state_.inputs.motor_torque);
     if (coupled_friction()) {
         const EndContact contact{&cross_on_torsion_.front(), coupling_.torsion_radius.front()};
-        return solve_top(params_, grid_, state_.inputs, B[0], state_.speed.front(), state_.top_wave_torque, &contact);
+        return solve_top(params_, grid_, in, beta_in, state_.speed.front(), state_.top_wave_torque, &contact);
     }
-    return solve_top(params_, grid_, state_.inputs, B[0], state_.speed.front(), state_.top_wave_torque);
+    return solve_top(params_, grid_, in, beta_in, state_.speed.front(), state_.top_wave_torque);
 }
 
-EndNodeResult Simulator::solve_bit_node(const double* A) const {
+EndNodeResult Simulator::solve_bit_node(double alpha_in) const {
     const State& s = state_;
-    const std::size_t n = grid_.segments;
     const double w_bit_old = s.speed.back();
     if (axial()) {
         const EndContact contact_data{coupled_friction() ? &cross_on_torsion_.back() : nullptr,
@@ -183,106 +206,121 @@ EndNodeResult Simulator::solve_bit_node(const double* A) const {
         const EndContact* contact = coupled_friction() ? &contact_data : nullptr;
         if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
             const CapacityBit law(s.axial.bit_torque_capacity);
-            return solve_bit(params_, grid_, law, s.inputs, A[n], w_bit_old, s.bit_wave_torque, contact);
+            return solve_bit(params_, grid_, law, s.inputs, alpha_in, w_bit_old, s.bit_wave_torque, contact);
         }
         Inputs in = s.inputs;  // the bit law sees the weight on bit of the axial solve
         in.weight_on_bit = s.axial.bit_weight;
-        return solve_bit(params_, grid_, *bit_law_, in, A[n], w_bit_old, s.bit_wave_torque, contact);
+        return solve_bit(params_, grid_, *bit_law_, in, alpha_in, w_bit_old, s.bit_wave_torque, contact);
     }
-    return solve_bit(params_, grid_, *bit_law_, s.inputs, A[n], w_bit_old, s.bit_wave_torque);
+    return solve_bit(params_, grid_, *bit_law_, s.inputs, alpha_in, w_bit_old, s.bit_wave_torque);
 }
 
-// The end nodes' results become the state: their outgoing invariants, speeds, torques and angles; one
-// step more. Interior nodes never read what this writes (A[0], B[N], the end speeds).
-void Simulator::commit_ends(const EndNodeResult& top, const EndNodeResult& bit, double* A, double* B) {
+// An end node's result becomes the state: its outgoing wave, speed, torques and angle.
+void Simulator::commit_top(const EndNodeResult& top) {
     State& s = state_;
-    const double w_top_old = s.speed.front(), w_bit_old = s.speed.back();
-    A[0] = top.outgoing;
-    B[grid_.segments] = bit.outgoing;
+    const double w_old = s.speed.front();
+    waves_.data()[0] = top.outgoing;
     s.speed.front() = top.omega;
-    s.speed.back() = bit.omega;
     s.top_wave_torque = top.wave_torque;
-    s.bit_wave_torque = bit.wave_torque;
     s.top_torque = top.torque;
     s.top_side_friction = top.side_friction;
-    s.bit_side_friction = bit.side_friction;
+    s.top_angle += 0.5 * grid_.update_interval() * (w_old + top.omega);
+}
+
+void Simulator::commit_bit(const EndNodeResult& bit) {
+    State& s = state_;
+    const double w_old = s.speed.back();
+    waves_.data()[grid_.segments - 1] = bit.outgoing;
+    s.speed.back() = bit.omega;
+    s.bit_wave_torque = bit.wave_torque;
     s.bit_torque = bit.torque;
-    s.top_angle += 0.5 * grid_.dt * (w_top_old + top.omega);
-    s.bit_angle += 0.5 * grid_.dt * (w_bit_old + bit.omega);
-    ++s.step;
+    s.bit_side_friction = bit.side_friction;
+    s.bit_angle += 0.5 * grid_.update_interval() * (w_old + bit.omega);
+}
+
+void Simulator::step_ends(bool top, bool bit) {
+    const double* c = waves_.data();
+    if (top)
+        commit_top(solve_top_node(c[0]));
+    else
+        state_.top_pending_motor_torque = state_.inputs.motor_torque;
+    if (bit) commit_bit(solve_bit_node(c[grid_.segments - 1]));
+}
+
+std::int64_t Simulator::bit_update_index(std::int64_t n) const {
+    // The bit node is active at the steps n ≡ N (mod 2); its updates are numbered (n + (N mod 2))/2, so that
+    // the initial state is update 0.
+    return (n + static_cast<std::int64_t>(grid_.segments & 1u)) / 2;
+}
+
+void Simulator::record_history() {
+    // The history holds the rock surface the blades leave behind, not the bit position: where the bit was off
+    // bottom (above the surface cut one blade passage earlier) that older surface remains, so a bit coming
+    // back down cuts rock, not the air it bounced through.
+    State& s = state_;
+    const double blade = 2.0 * kPi / params_.bit_blades, h = grid_.update_interval();
+    const std::int64_t m = bit_update_index(s.step);
+    const double surface = delayed_position(s.axial, s.bit_angle, blade, h, m).position;
+    record_bit_history(s.axial, s.bit_angle, std::max(s.axial.bit_position, surface), blade, h,
+                       params_.bit_history_duration, m);
 }
 
 void Simulator::step() {
     State& s = state_;
+    const std::int64_t n = s.step + 1;  // the step being made
+    const bool top = active_at(0, n), bit = active_at(grid_.segments, n);
     // The axial step first: it reads the torsional state at the start of the step (the bit angle for the
     // regenerative delay; the rotation for coupled friction), and the torsional nodes then see its result.
-    if (axial()) step_axial();
-    double* A = waves_.step_window_down();
-    double* B = waves_.step_window_up();
-    // Boundaries read the invariants arriving at them (B[0] at the top, A[N] at the bit); interior nodes
-    // 1..N−1 never touch those slots, nor the ones the boundaries write (A[0], B[N]).
-    const EndNodeResult top = solve_top_node(B);
-    const EndNodeResult bit = solve_bit_node(A);
+    if (axial()) step_axial(n);
+    step_ends(top, bit);
     // Interior: transport + node solve with side friction (wave.hpp, or coupled_friction.hpp).
     if (coupled_friction())
-        update_interior_coupled(grid_, coupling_, A, B, s.speed.data(), cross_on_torsion_.data(), torsion_scratch_);
+        update_interior_coupled(grid_, coupling_, waves_.data(), s.speed.data(), cross_on_torsion_.data(),
+                                torsion_scratch_, n);
     else
-        update_interior(grid_, A, B, s.speed.data(), params_.side_friction_transition_speed);
-    commit_ends(top, bit, A, B);
-    waves_.finish_step();
-    if (axial() && params_.bit_model == static_cast<int>(BitModel::Regenerative))
-    {
-        // The history holds the rock surface the blades leave behind, not the bit position: where the bit
-        // was off bottom (above the surface cut one blade passage earlier) that older surface remains, so
-        // a bit coming back down cuts rock, not the air it bounced through.
-        const double blade = 2.0 * kPi / params_.bit_blades;
-        const double surface = delayed_position(s.axial, s.bit_angle, blade, grid_.dt, s.step).position;
-        record_bit_history(s.axial, s.bit_angle, std::max(s.axial.bit_position, surface), blade, grid_.dt,
-                           params_.bit_history_duration, s.step);
-    }
+        update_interior(grid_, waves_.data(), s.speed.data(), params_.side_friction_transition_speed, stick_band(), n);
+    s.step = n;
+    if (bit && axial() && params_.bit_model == static_cast<int>(BitModel::Regenerative)) record_history();
 }
 
 void Simulator::step_pair() {
-    // Step n runs one chunk ahead of step n+1 along the string: node j at step n+1 needs nodes j−1, j, j+1
-    // at step n (through A1[j] = A0[j−1], B1[j] = B0[j+1] and the speed w[j]), and step n+1 at node j
-    // overwrites A0[j−1] and B0[j+1], which step n no longer needs once it has passed node j+1.
-    constexpr std::size_t kChunk = 256;  // nodes; two chunks of the three arrays stay in L1
-    const std::size_t n = grid_.segments;
+    // Step n+1 runs one chunk behind step n along the string: node j at step n+1 reads the slots c[j−1], c[j]
+    // that nodes j−1 and j+1 wrote at step n, and step n's node j+1 must have read c[j] before step n+1's node j
+    // overwrites it.
+    constexpr std::size_t kChunk = 256;  // nodes; two chunks of the two arrays stay in L1
+    const std::size_t segs = grid_.segments;
     const double wc = params_.side_friction_transition_speed;
+    const bool band = stick_band();
     double* speed = state_.speed.data();
-    waves_.reserve_steps(2);
-    double* A0 = waves_.step_window_down();
-    double* B0 = waves_.step_window_up();
-    double* A1 = A0 - 1;
-    double* B1 = B0 + 1;
-    // Step n: its ends read only what arrives at them, so they go first.
-    const EndNodeResult top0 = solve_top_node(B0), bit0 = solve_bit_node(A0);
-    std::size_t done0 = 1;  // interior of step n done for nodes [1, done0)
+    double* c = waves_.data();
+    const std::int64_t n0 = state_.step + 1, n1 = n0 + 1;
+    const bool top0 = active_at(0, n0), bit0 = active_at(segs, n0);
+    step_ends(top0, bit0);
+    std::size_t done0 = 1;  // interior of step n0 done for nodes [1, done0)
     auto advance0 = [&](std::size_t upto) {
-        upto = std::min(upto, n);
-        if (done0 < upto) update_interior_range(grid_, A0, B0, speed, wc, done0, upto);
+        upto = std::min(upto, segs);
+        if (done0 < upto) update_interior_range(grid_, c, speed, wc, band, n0, done0, upto);
         done0 = std::max(done0, upto);
     };
     advance0(1 + kChunk);
-    commit_ends(top0, bit0, A0, B0);
-    waves_.finish_step();
-    // Step n+1: its top needs B1[0] = B0[1], written by node 1 of step n; its bit needs A1[N] = A0[N−1],
-    // written by node N−1 of step n.
-    const EndNodeResult top1 = solve_top_node(B1);
-    for (std::size_t s = 1; s < n; s += kChunk) {
+    state_.step = n0;
+    // Step n1: its top reads c[0], written by node 1 of step n0 (when the top is active at n1).
+    if (!top0) commit_top(solve_top_node(c[0]));
+    else state_.top_pending_motor_torque = state_.inputs.motor_torque;
+    for (std::size_t s = 1; s < segs; s += kChunk) {
         advance0(s + 2 * kChunk);
-        update_interior_range(grid_, A1, B1, speed, wc, s, std::min(s + kChunk, n));
+        update_interior_range(grid_, c, speed, wc, band, n1, s, std::min(s + kChunk, segs));
     }
-    advance0(n);
-    const EndNodeResult bit1 = solve_bit_node(A1);
-    commit_ends(top1, bit1, A1, B1);
-    waves_.finish_step();
+    advance0(segs);
+    // Its bit reads c[N−1], written by node N−1 of step n0.
+    if (!bit0) commit_bit(solve_bit_node(c[segs - 1]));
+    state_.step = n1;
 }
 
 void Simulator::step(std::int64_t count) {
     // Pairs of steps in one sweep where nothing couples the steps but the waves (torsional only), and
-    // only once the three streamed arrays (24 bytes per node) outgrow a typical 48 KiB L1 cache: below
-    // that a single sweep is already cache-resident and the pairing only adds per-chunk overhead.
+    // only once the streamed arrays (16 bytes per node) outgrow a typical 48 KiB L1 cache: below that a
+    // single sweep is already cache-resident and the pairing only adds per-chunk overhead.
     constexpr std::size_t kPairFromNodes = 2048;
     const bool pairs = !axial() && grid_.segments >= kPairFromNodes;
     std::int64_t i = 0;
@@ -304,35 +342,59 @@ Outputs Simulator::outputs() const {
     const State& s = state_;
     const std::size_t n = grid_.segments;
     Outputs o;
+    // An end node inactive at this step reports the mean of its last update (one step ago) and of a provisional
+    // update one step ahead, from the wave already on its way to it and the inputs held now (not kept: the
+    // real update uses the inputs held then). Its outputs so change every step, without the two-step
+    // staircase a hold would put at the top of the band. The initial state (step 0) is reported as it is.
+    const bool started = s.step > 0;
+    const double h = grid_.update_interval();
+    auto ahead = [&](double value_now, double value_ahead) { return 0.5 * (value_now + value_ahead); };
+    double top_friction = s.top_side_friction, bit_friction = s.bit_side_friction;
     o.topdrive_speed = s.speed.front();
-    o.bit_speed = s.speed.back();
     o.topdrive_torque = s.top_torque;
-    o.bit_torque = s.bit_torque;
     o.topdrive_angle = s.top_angle;
+    if (started && !active_at(0, s.step)) {
+        const EndNodeResult r = solve_top_node(waves_[0]);
+        o.topdrive_speed = ahead(s.speed.front(), r.omega);
+        o.topdrive_torque = ahead(s.top_torque, r.torque);
+        o.topdrive_angle = s.top_angle + 0.25 * h * (s.speed.front() + r.omega);
+        top_friction = ahead(top_friction, r.side_friction);
+    }
+    o.bit_speed = s.speed.back();
+    o.bit_torque = s.bit_torque;
     o.bit_angle = s.bit_angle;
-    o.string_twist = s.top_angle - s.bit_angle;
-    o.bit_stuck = s.speed.back() == 0.0 ? 1.0 : 0.0;
+    if (started && !active_at(n, s.step)) {
+        const EndNodeResult r = solve_bit_node(waves_[n - 1]);
+        o.bit_speed = ahead(s.speed.back(), r.omega);
+        o.bit_torque = ahead(s.bit_torque, r.torque);
+        o.bit_angle = s.bit_angle + 0.25 * h * (s.speed.back() + r.omega);
+        bit_friction = ahead(bit_friction, r.side_friction);
+    }
+    o.string_twist = o.topdrive_angle - o.bit_angle;
+    o.bit_stuck = o.bit_speed == 0.0 ? 1.0 : 0.0;
     // Side friction: interior nodes carry the torque imbalance across them (C_d·sgn ω when sliding, the
     // holding reaction when stuck); the end nodes' reactions were recorded by their solves.
-    double friction = s.top_side_friction + s.bit_side_friction, energy = 0.0;
+    double friction = top_friction + bit_friction, energy = 0.0;
     std::size_t stuck = (s.speed.front() == 0.0) + (s.speed.back() == 0.0);
     for (std::size_t j = 1; j < n; ++j) {
         friction += interior_side_friction(j);
         stuck += (s.speed[j] == 0.0);
     }
-    for (std::size_t j = 0; j < n; ++j)
-        energy += (waves_.down(j) * waves_.down(j) + waves_.up(j) * waves_.up(j)) / (4.0 * grid_.seg_impedance[j]);
+    // Each segment carries one lattice wave c, standing for the segment's energy over both steps between
+    // updates of its end nodes: dt·c²/(2ζ) (rigid rotation: ½·ζ·dt·Ω², the segment's inertia ζ·dt).
+    for (std::size_t j = 0; j < n; ++j) energy += waves_[j] * waves_[j] / (2.0 * grid_.seg_impedance[j]);
     energy *= grid_.dt;
-    // A lumped inertia under the trapezoidal rule stores ½·I·(ω + u·dt/(2I))², u the torque driving it
-    // through the waves: the energy its discretisation conserves exactly (its wave-digital form).
+    // A lumped inertia under the trapezoidal rule over its update interval h stores ½·I·(ω + u·h/(2I))², u
+    // the torque driving it through the waves: the energy its discretisation conserves exactly (its
+    // wave-digital form).
     auto lumped = [&](double inertia, double omega, double u) {
         if (inertia <= 0.0) return 0.0;
-        const double v = omega + u * grid_.dt / (2.0 * inertia);
+        const double v = omega + u * grid_.update_interval() / (2.0 * inertia);
         return 0.5 * inertia * v * v;
     };
     if (params_.topdrive_mode == static_cast<int>(TopDriveMode::MotorTorque))
-        energy += lumped(params_.topdrive_inertia, o.topdrive_speed, s.inputs.motor_torque - s.top_wave_torque);
-    energy += lumped(params_.bit_inertia, o.bit_speed, s.bit_wave_torque);
+        energy += lumped(params_.topdrive_inertia, s.speed.front(), s.inputs.motor_torque - s.top_wave_torque);
+    energy += lumped(params_.bit_inertia, s.speed.back(), s.bit_wave_torque);
     o.side_friction_torque = friction;
     o.string_stuck_fraction = static_cast<double>(stuck) / static_cast<double>(n + 1);
     o.string_energy = energy;
@@ -345,8 +407,7 @@ Outputs Simulator::outputs() const {
         o.bit_depth = a.bit_position;
         o.bit_cutting_delay = a.cutting_delay;
         double e = 0.0;
-        for (std::size_t j = 0; j < agrid_.segments; ++j)
-            e += (awaves_.down(j) * awaves_.down(j) + awaves_.up(j) * awaves_.up(j)) / (4.0 * agrid_.seg_impedance[j]);
+        for (std::size_t j = 0; j < agrid_.segments; ++j) e += awaves_[j] * awaves_[j] / (2.0 * agrid_.seg_impedance[j]);
         o.axial_energy = e * grid_.dt;
         o.side_friction_axial_force = a.side_friction;
     } else {
@@ -364,8 +425,8 @@ Profile Simulator::profile() const {
     p.depth = grid_.node_depth;
     p.speed = state_.speed;
     p.torque.resize(n + 1);
-    for (std::size_t j = 0; j < n; ++j) p.torque[j] = waves_.down(j) - grid_.seg_impedance[j] * state_.speed[j];
-    p.torque[n] = waves_.up(n - 1) + grid_.seg_impedance[n - 1] * state_.speed[n];
+    for (std::size_t j = 0; j < n; ++j) p.torque[j] = sent_down(j) - grid_.seg_impedance[j] * state_.speed[j];
+    p.torque[n] = sent_up(n) + grid_.seg_impedance[n - 1] * state_.speed[n];
     p.torque[0] = state_.top_torque;
     return p;
 }
@@ -379,12 +440,8 @@ std::uint64_t Simulator::grid_key() const {
 
 State Simulator::state() const {
     State s = state_;
-    s.down = waves_.down_vector();
-    s.up = waves_.up_vector();
-    if (axial()) {
-        s.axial.down = awaves_.down_vector();
-        s.axial.up = awaves_.up_vector();
-    }
+    lattice_to_waves(waves_.values(), s.step, 0, s.down, s.up);
+    if (axial()) lattice_to_waves(awaves_.values(), s.step, axial_shift_, s.axial.down, s.axial.up);
     return s;
 }
 
@@ -397,19 +454,22 @@ void Simulator::set_state(const State& s) {
             if (!std::isfinite(x)) throw StateError("state holds a non-finite value");
     const AxialState& a = s.axial;
     const std::size_t na = axial() ? agrid_.segments : 0, nna = axial() ? agrid_.nodes() : 0;
-    if (a.down.size() != na || a.up.size() != na || a.speed.size() != nna)
+    if (a.down.size() != na || a.up.size() != na || a.speed.size() != nna || a.reaction.size() != nna)
         throw StateError("state belongs to an axial grid of another size");
     if (a.history_angle.size() != a.history_position.size())
         throw StateError("state holds bit histories of different lengths");
-    for (const auto* v : {&a.down, &a.up, &a.speed})
+    for (const auto* v : {&a.down, &a.up, &a.speed, &a.reaction})
         for (double x : *v)
             if (!std::isfinite(x)) throw StateError("state holds a non-finite value");
+    std::vector<double> c, ca;
+    waves_to_lattice(s.down, s.up, s.step, 0, c);
+    if (axial()) waves_to_lattice(a.down, a.up, s.step, axial_shift_, ca);
     state_ = s;
-    waves_.assign(s.down, s.up);
+    waves_.assign(std::move(c));
     state_.down.clear();
     state_.up.clear();
     if (axial()) {
-        awaves_.assign(a.down, a.up);
+        awaves_.assign(std::move(ca));
         state_.axial.down.clear();
         state_.axial.up.clear();
     }

@@ -22,7 +22,8 @@ bool State::operator==(const State& o) const {
            top_wave_torque == o.top_wave_torque && bit_wave_torque == o.bit_wave_torque &&
            top_torque == o.top_torque && bit_torque == o.bit_torque && top_angle == o.top_angle &&
            bit_angle == o.bit_angle && top_side_friction == o.top_side_friction &&
-           bit_side_friction == o.bit_side_friction && inputs.motor_torque == o.inputs.motor_torque &&
+           bit_side_friction == o.bit_side_friction &&
+           top_pending_motor_torque == o.top_pending_motor_torque && inputs.motor_torque == o.inputs.motor_torque &&
            inputs.speed_command == o.inputs.speed_command && inputs.weight_on_bit == o.inputs.weight_on_bit &&
            inputs.hoist_velocity == o.inputs.hoist_velocity && inputs.hook_force == o.inputs.hook_force &&
            axial == o.axial;
@@ -39,7 +40,7 @@ std::vector<std::uint8_t> serialize(const State& s, std::uint64_t grid_key) {
     w.vec(s.up);
     w.vec(s.speed);
     for (double x : {s.top_wave_torque, s.bit_wave_torque, s.top_torque, s.bit_torque, s.top_angle, s.bit_angle,
-                     s.top_side_friction, s.bit_side_friction,
+                     s.top_side_friction, s.bit_side_friction, s.top_pending_motor_torque,
                      s.inputs.motor_torque, s.inputs.speed_command, s.inputs.weight_on_bit,
                      s.inputs.hoist_velocity, s.inputs.hook_force})
         w.f64(x);
@@ -47,6 +48,7 @@ std::vector<std::uint8_t> serialize(const State& s, std::uint64_t grid_key) {
     w.vec(a.down);
     w.vec(a.up);
     w.vec(a.speed);
+    w.vec(a.reaction);
     for (double x : {a.bit_position, a.top_position, a.hook_load, a.bit_weight, a.depth_of_cut, a.cutting_delay,
                      a.contact_force, a.bit_torque_capacity, a.side_friction})
         w.f64(x);
@@ -79,6 +81,7 @@ State deserialize(const std::uint8_t* data, std::size_t size, std::uint64_t grid
     s.bit_angle = r.f64();
     s.top_side_friction = r.f64();
     s.bit_side_friction = r.f64();
+    s.top_pending_motor_torque = r.f64();
     s.inputs.motor_torque = r.f64();
     s.inputs.speed_command = r.f64();
     s.inputs.weight_on_bit = r.f64();
@@ -88,6 +91,7 @@ State deserialize(const std::uint8_t* data, std::size_t size, std::uint64_t grid
     a.down = r.vec();
     a.up = r.vec();
     a.speed = r.vec();
+    a.reaction = r.vec();
     for (double* x : {&a.bit_position, &a.top_position, &a.hook_load, &a.bit_weight, &a.depth_of_cut,
                       &a.cutting_delay, &a.contact_force, &a.bit_torque_capacity, &a.side_friction})
         *x = r.f64();

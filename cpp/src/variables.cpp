@@ -104,7 +104,7 @@ const VariableInfo kTable[] = {
                &P::solver_cell_length, 0.0, 1e4, false),
     real_param("initial.speed", "rad/s", "Initial rigid rotation speed of string, top drive and bit",
                &P::initial_speed, -1e4, 1e4),
-    // --- round 2 (issue 5): appended so that the earlier value references stay as they were
+    // --- appended rows: the value references of the rows above stay as they were
     input("hoist.velocity", "m/s", "Block (hoisting) velocity, downward positive (axial.top_mode 0)",
           &Inputs::hoist_velocity, -kInf),
     input("hook.force", "N", "Hook force holding the string (axial.top_mode 1)", &Inputs::hook_force, -kInf),
@@ -138,10 +138,8 @@ const VariableInfo kTable[] = {
     int_param("axial.top_mode", "0 prescribed hoist.velocity, 1 prescribed hook.force", &P::axial_top_mode, 0, 1),
     real_param("damping.axial_viscous", "1/s", "Distributed axial viscous damping k_a", &P::damping_axial_viscous,
                0.0, 1e4),
-    // --- round 2, lead: appended
     output("bit.off_bottom", "1", "1 while the rock carries no axial force on the bit (lifted off, bouncing), else 0",
            &Outputs::bit_off_bottom),
-    // --- round 3 (issue 5, coupled side friction): appended
     int_param("side_friction.coupling",
               "1 side friction opposes the resultant contact velocity (r*omega, v) (axial.enabled 1), 0 independent "
               "torsional and axial laws",
@@ -150,6 +148,10 @@ const VariableInfo kTable[] = {
            "Total axial side-friction force on the string, upward positive (drag when running in; 0 without axial "
            "dynamics)",
            &Outputs::side_friction_axial_force),
+    int_param("side_friction.model",
+              "0 static-to-dynamic ramp over side_friction.transition_speed, 1 stick band: set-valued in [-F_c, F_c] "
+              "while |omega| < omega_c (sticks, or slides against F_c), F_d beyond",
+              &P::side_friction_model, 0, 1),
 };
 
 constexpr std::size_t kCount = sizeof(kTable) / sizeof(kTable[0]);

@@ -1,8 +1,8 @@
 add_executable(core_tests main.cpp test_waves.cpp test_friction.cpp test_contract.cpp test_axial.cpp test_blocking.cpp
-  test_wob_law.cpp test_coupled_friction.cpp)
+  test_wob_law.cpp test_coupled_friction.cpp test_stick_band.cpp)
 target_link_libraries(core_tests PRIVATE drillstring_core)
 set(_core_cases
-  travel_time_is_exact_to_one_step reflection_and_transmission_at_impedance_jump
+  travel_time_is_exact reflection_and_transmission_at_impedance_jump
   lossless_pulse_keeps_shape_and_energy_over_100_round_trips lumped_inertias_reflect_without_numerical_loss
   closed_form_node_law_matches_general_solver stuck_node_has_exactly_zero_speed
   torque_below_breakaway_stops_the_string_exactly torque_above_breakaway_turns_the_bit
@@ -16,7 +16,10 @@ set(_core_cases
   wob_law_state_round_trips_through_serialisation
   coupled_node_with_the_other_component_at_rest_is_the_coulomb_law coupled_node_sticks_only_inside_the_friction_disc
   coupled_node_slides_on_the_resultant_while_the_other_component_moves resultant_friction_splits_by_the_direction_cosines
-  batch_solve_equals_the_node_by_node_solve)
+  batch_solve_equals_the_node_by_node_solve
+  stick_band_node_below_static_capacity_stays_exactly_at_rest stick_band_branches_and_hysteresis
+  rigid_inertia_on_a_stick_band_under_a_ramp_torque_matches_the_closed_form
+  coupled_stick_band_slides_on_the_resultant_with_the_branch_of_the_contact_speed)
 foreach(case IN LISTS _core_cases)
   add_test(NAME core.${case} COMMAND core_tests ${case})
 endforeach()

@@ -53,21 +53,25 @@ TEST(axial_reflection_and_transmission_at_impedance_jump) {
     p.bha_length = 300.0;
     Simulator sim(p);
     const State rest = sim.state();  // static hanging state: the pulse is the difference (the model is linear)
+    // At rest α = β = P; the lattice keeps one of them per segment (the other reads 0).
+    auto rest_force = [&](std::size_t j) { return rest.axial.down[j] + rest.axial.up[j]; };
     const AxialGrid& g = sim.axial_grid();
     const double z1 = g.sections[0].impedance, z2 = g.sections[1].impedance;
     const std::size_t joint = g.sections[1].first_segment;
     Inputs in;
     in.hoist_velocity = 1.0;
     sim.set_inputs(in);
-    sim.step();
+    // Until the axial top node has been active once (its lattice is shifted by N_a + N).
+    const bool top_at_first_step = ((g.segments + sim.grid().segments + 1) & 1u) == 0;
+    sim.step(top_at_first_step ? 1 : 2);
     in.hoist_velocity = 0.0;
     sim.set_inputs(in);
-    const double incident = sim.state().axial.down[0] - rest.axial.down[0];
+    const double incident = sim.state().axial.down[0] - rest_force(0);
     CHECK_NEAR(incident, 2.0 * z1, 1e-9 * z1);
     sim.step(static_cast<std::int64_t>(joint));
     const State s = sim.state();
-    CHECK_NEAR((s.axial.down[joint] - rest.axial.down[joint]) / incident, 2.0 * z2 / (z1 + z2), 1e-9);
-    CHECK_NEAR((s.axial.up[joint - 1] - rest.axial.up[joint - 1]) / incident, (z2 - z1) / (z2 + z1), 1e-9);
+    CHECK_NEAR((s.axial.down[joint] - rest_force(joint)) / incident, 2.0 * z2 / (z1 + z2), 1e-9);
+    CHECK_NEAR((s.axial.up[joint - 1] - rest_force(joint - 1)) / incident, (z2 - z1) / (z2 + z1), 1e-9);
 }
 
 TEST(static_hook_load_is_buoyed_weight_minus_weight_on_bit) {

@@ -89,7 +89,7 @@ TEST(batch_solve_equals_the_node_by_node_solve) {
         scratch.R[j] = 12.0 * std::sin(1.3 * t);
         x_prev[j] = j % 5 == 0 ? 0.0 : std::cos(0.7 * t);
     }
-    solve_coupled_nodes(law, 0, n, cross.data(), x_prev.data(), scratch, x.data());
+    solve_coupled_nodes(law, 0, n, 1, cross.data(), x_prev.data(), scratch, x.data());
     for (std::size_t j = 0; j < n; ++j) {
         const NodeSolution s = solve_coupled_node(law.M[j], scratch.R[j], law.c_s[j], law.c_d[j], law.transition[j],
                                                   law.k[j], cross[j], x_prev[j]);

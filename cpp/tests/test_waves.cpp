@@ -8,9 +8,9 @@
 
 using namespace drillstring;
 
-TEST(travel_time_is_exact_to_one_step) {
+TEST(travel_time_is_exact) {
     // Sections of different material (different wave speeds): the speed step at the top reaches the free
-    // bit after Σ L_i/c_i, to within one time step.
+    // bit exactly Σ n_i·dt later, and Σ n_i·dt = Σ L_i/c_i (the grid's time step makes the total exact).
     Parameters p = testing_support::lossless();
     p.sections = {{"steel", 1234.0, 0.127, 0.108, 7850.0, 79.3e9}, {"alloy", 321.0, 0.16, 0.07, 2800.0, 26e9}};
     Simulator sim(p);
@@ -18,13 +18,15 @@ TEST(travel_time_is_exact_to_one_step) {
     Inputs in;
     in.speed_command = 1.0;
     sim.set_inputs(in);
-    double arrival = -1.0;
+    double start = -1.0, arrival = -1.0;
     for (int n = 0; n < 100000 && arrival < 0.0; ++n) {
         sim.step();
+        if (start < 0.0 && sim.outputs().topdrive_speed != 0.0) start = sim.time();
         if (sim.outputs().bit_speed != 0.0) arrival = sim.time();
     }
     CHECK(arrival > 0.0);
-    CHECK(std::abs(arrival - exact) <= sim.dt());
+    CHECK_NEAR(arrival - start, static_cast<double>(sim.grid().segments) * sim.dt(), 1e-9 * exact);
+    CHECK_NEAR(static_cast<double>(sim.grid().segments) * sim.dt(), exact, 1e-12 * exact);
 }
 
 TEST(reflection_and_transmission_at_impedance_jump) {
@@ -34,11 +36,12 @@ TEST(reflection_and_transmission_at_impedance_jump) {
     Simulator sim(p);
     const double z1 = sim.grid().sections[0].impedance, z2 = sim.grid().sections[1].impedance;
     const std::size_t joint = sim.grid().sections[1].first_segment;
-    // A one-step speed pulse at the top launches α = 2·ζ1·Ω into segment 0.
+    // A speed pulse at the top for one update (the top node is active at even steps) launches α = 2·ζ1·Ω
+    // into segment 0.
     Inputs in;
     in.speed_command = 1.0;
     sim.set_inputs(in);
-    sim.step();
+    sim.step(2);
     in.speed_command = 0.0;
     sim.set_inputs(in);
     const double incident = sim.state().down[0];
@@ -54,7 +57,7 @@ TEST(lossless_pulse_keeps_shape_and_energy_over_100_round_trips) {
     Simulator sim(p);
     State s = sim.state();
     const std::size_t n = s.down.size();
-    for (std::size_t j = 0; j < n; ++j) {  // a smooth down-going pulse in the upper third
+    for (std::size_t j = 0; j < n; j += 2) {  // a smooth down-going pulse in the upper third (α at even j at step 0)
         const double x = (static_cast<double>(j) - 20.0) / 5.0;
         s.down[j] = 1000.0 * std::exp(-x * x);
     }
@@ -78,7 +81,7 @@ TEST(lumped_inertias_reflect_without_numerical_loss) {
     p.bit_inertia = 50.0;
     Simulator sim(p);
     State s = sim.state();
-    for (std::size_t j = 0; j < s.down.size(); ++j) {
+    for (std::size_t j = 0; j < s.down.size(); j += 2) {
         const double x = (static_cast<double>(j) - 50.0) / 3.0;
         s.down[j] = 1000.0 * std::exp(-x * x);
     }

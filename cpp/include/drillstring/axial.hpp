@@ -63,8 +63,9 @@ AxialGrid build_axial_grid(const Parameters& p, double dt);
 
 // The axial part of the simulator state.
 struct AxialState {
-    std::vector<double> down, up;  // α, β per segment (the simulator keeps them in a WaveStore between steps)
-    std::vector<double> speed;     // v per node, m/s (downward positive)
+    std::vector<double> down, up;  // α, β per segment, one of them 0 (the simulator keeps the lattice waves)
+    std::vector<double> speed;     // v per node, m/s (downward positive), at each node's last update
+    std::vector<double> reaction;  // side-friction reaction per node at its last update, N, upward
     double bit_position = 0.0;     // X_b, m, downward from the start position (the bottom of the hole at t0)
     double top_position = 0.0;     // m, block displacement, downward
     double hook_load = 0.0;        // N, tension the hook carries
@@ -86,10 +87,10 @@ struct AxialState {
 // the bottom (bit force 0): segment force P_j = Σ_{i≤j} W_i − H, H = total buoyed weight.
 AxialState initial_axial_state(const AxialGrid& g);
 
-// Interior nodes 1..N−1 in place (same windows as the torsional WaveStore); the side-friction reaction of
-// each node [N, upward] into reaction[j].
-void update_axial_interior(const AxialGrid& g, double* A, double* B, double* speed, double* reaction,
-                           const AxialContact* contact = nullptr);
+// The active interior nodes of step n (lattice shift `shift`) in place on the lattice waves c (wave.hpp); the
+// side-friction reaction of each updated node [N, upward] into reaction[j].
+void update_axial_interior(const AxialGrid& g, double* c, double* speed, double* reaction, std::int64_t n,
+                           unsigned shift, const AxialContact* contact = nullptr);
 
 struct AxialEndResult {
     double v;          // new node velocity

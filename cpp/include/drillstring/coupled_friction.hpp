@@ -25,6 +25,7 @@
 // approximates does; at constant speeds it is the exact law at every node.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "axial.hpp"
@@ -49,12 +50,14 @@ inline double sample_at(const DepthSample& s, const double* x) {
 // of the static → dynamic fall per unit contact speed, (C_s − C_d)/(k·ω_c) (0 without a band).
 struct CoupledNodeLaw {
     std::vector<double> M, c_s, c_d, k, transition, drop;
+    bool stick_band = false;  // side_friction.model 1: every node takes the scalar band solve
 };
 
 // A section joint: its node's two half-cells (above, below) with their own capacities and contact radii,
 // so that the split into torque and drag is exact there too. `cross_radius` converts the other grid's
 // interpolated contact speed into the angular speed (axial joints: the torsional joint's mean radius).
 struct JointContact {
+    bool stick_band = false;  // side_friction.model 1
     std::size_t node;
     double c_s[2], c_d[2], radius[2];
     double omega_c;       // side_friction.transition_speed, rad/s
@@ -82,8 +85,9 @@ double solve_smooth_parts(double M, double R, const ContactPart* parts, std::siz
 // Re-solves the joints of a grid with their two half-cells where the other component moves (the batch took
 // them with one mean radius); `R`, `cross` and `x` as for solve_coupled_nodes. `axial`: the joints of the
 // axial grid (the other component's speed per part is the angular speed times the part's radius).
+// Only the joints active at step n on a lattice shifted by `shift` (wave.hpp) are solved.
 void solve_joints(const CoupledNodeLaw& law, const std::vector<JointContact>& joints, bool axial, const double* R,
-                  const CrossMotion* cross, double* x);
+                  const CrossMotion* cross, double* x, std::int64_t n, unsigned shift);
 
 // Working arrays of the batch solve (one per grid, sized to its nodes; rewritten every step, not state).
 struct CoupledScratch {
@@ -93,12 +97,12 @@ struct CoupledScratch {
     }
 };
 
-// Nodes [j0, j1) of one grid at once: x_j solves M_j·x + Q_j(x) = R_j with the coupled law, R in
+// Nodes j0, j0 + stride, ... < j1 of one grid at once: x_j solves M_j·x + Q_j(x) = R_j with the coupled law, R in
 // scratch.R. The smooth branch runs a fixed three Newton steps for all nodes together (branch-free, so it
 // vectorises); a node whose last step was not below 1e-9 of its speed, whose other component is at rest or
 // whose R is 0 takes solve_coupled_node. x may alias x_prev.
-void solve_coupled_nodes(const CoupledNodeLaw& law, std::size_t j0, std::size_t j1, const CrossMotion* cross,
-                         const double* x_prev, CoupledScratch& scratch, double* x);
+void solve_coupled_nodes(const CoupledNodeLaw& law, std::size_t j0, std::size_t j1, std::size_t stride,
+                         const CrossMotion* cross, const double* x_prev, CoupledScratch& scratch, double* x);
 
 FrictionCoupling build_friction_coupling(const Parameters& p, const Grid& g, const AxialGrid& a);
 
@@ -121,13 +125,15 @@ inline CrossMotion cross_motion(double speed, double share) {
 
 // The node problem M·x + Q = R of one component (capacities c_s, c_d in its own units: N·m or N), k its
 // contact radius (1 axially), omega_c the transition speed in its own speed units (rad/s, or m/s axially),
-// x_prev its previous speed. Returns x and the reaction Q.
+// x_prev its previous speed; `band`: the stick band (side_friction.model 1) on the contact speed, else the ramp.
+// Returns x and the reaction Q.
 NodeSolution solve_coupled_node(double M, double R, double c_s, double c_d, double omega_c, double k,
-                                const CrossMotion& cross, double x_prev);
+                                const CrossMotion& cross, double x_prev, bool band = false);
 
 // The sliding reaction of a component moving at x (a prescribed speed): f(s)·k·x/s, or the scaled dynamic
 // friction when the other component is at rest.
-double coupled_sliding_reaction(double x, double c_s, double c_d, double omega_c, double k, const CrossMotion& cross);
+double coupled_sliding_reaction(double x, double c_s, double c_d, double omega_c, double k, const CrossMotion& cross,
+                                bool band = false);
 
 // The smooth branch (w ≠ 0) alone, for y ≥ 0: f(s)·k·y/s and its slope in y, s = sqrt(k²y² + w²). A node
 // that also carries other laws (the bit) adds it to their sliding torque.
@@ -141,8 +147,9 @@ inline double capacity_share(double reaction, double c_s) {
     return c_s > 0.0 ? std::clamp(reaction / c_s, -1.0, 1.0) : 0.0;
 }
 
-// Torsional interior nodes 1..N−1 with the coupled law: `cross` per torsional node (0..N).
-void update_interior_coupled(const Grid& g, const FrictionCoupling& c, double* A, double* B, double* speed,
-                             const CrossMotion* cross, CoupledScratch& scratch);
+// The torsional interior nodes active at step n with the coupled law, in place on the lattice waves c
+// (wave.hpp): `cross` per torsional node (0..N).
+void update_interior_coupled(const Grid& g, const FrictionCoupling& c, double* lattice, double* speed,
+                             const CrossMotion* cross, CoupledScratch& scratch, std::int64_t n);
 
 }  // namespace drillstring

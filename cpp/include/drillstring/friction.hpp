@@ -1,5 +1,7 @@
 // Coulomb friction at a node as a set-valued inclusion, solved exactly (seeds 000/001).
 //
+// Two laws (side_friction.model): the ramp (0) below, and the stick band (1) further down.
+//
 // Every node solves the scalar problem  M·ω + Q(ω) = R  with M > 0 and
 //   Q = s·f(|ω|)          when sliding (s = sgn ω, f ≥ 0 the sliding torque),
 //   Q ∈ [−C_s, C_s]       when stuck (ω = 0 exactly).
@@ -116,6 +118,68 @@ inline double coulomb_node_speed_no_band(double R, double c_s, double c_d, const
     const double a = std::abs(R);
     const double threshold = (R * omega_prev > 0.0) ? k.slide_on : c_s;
     return a > threshold ? std::copysign((a - c_d) * k.inv_m, R) : 0.0;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The stick band (side_friction.model 1, seeds 000/001): while |ω| < ω_c the friction is set-valued in
+// [−C_s, C_s] — the node sticks (ω = 0) when |R| ≤ C_s, otherwise it slides against C_s — and beyond ω_c it is
+// C_d. Solved implicitly in the new speed, branch by branch:
+//   stick   ω = 0,                      consistent iff |R| ≤ C_s;
+//   band    u = (|R| − C_s)/M,          consistent iff 0 < u ≤ ω_c;
+//   beyond  u = (|R| − C_d)/M,          consistent iff u ≥ ω_c.
+// One of stick/band is always consistent. Where beyond is consistent too (|R| within C_s − C_d below
+// C_s + M·ω_c) the law is hysteretic: the node keeps the branch of its previous step — beyond if it was
+// sliding faster than ω_c in the direction of R, else stick/band. (The band includes its edge, so a node that
+// reaches ω_c exactly at the end of a step has had C_s over that step.) With ω_c = 0 the band is empty and the
+// law is the ramp law's classical Coulomb limit (the caller uses coulomb_node_speed then).
+
+// Whether a previous speed selects the beyond branch for a node pushed by R.
+inline bool was_beyond(double R, double omega_prev, double omega_c) {
+    return R * omega_prev > 0.0 && std::abs(omega_prev) > omega_c;
+}
+
+inline double band_node_speed(double R, double c_s, double c_d, double inv_m, double omega_c, double omega_prev) {
+    const double a = std::abs(R);
+    const double u_out = (a - c_d) * inv_m, u_band = (a - c_s) * inv_m;
+    const bool out_ok = u_out >= omega_c;
+    const bool slides = a > c_s;                        // stick inconsistent
+    const bool band_ok = slides && u_band <= omega_c;
+    const bool beyond = out_ok && (was_beyond(R, omega_prev, omega_c) || (slides && !band_ok));
+    const double u = beyond ? u_out : slides ? u_band : 0.0;
+    return u > 0.0 ? std::copysign(u, R) : 0.0;
+}
+
+// The reaction of the band law at a speed it solved for (R when stuck; the node balance at the band edge,
+// where either branch may have given it).
+inline double band_reaction(double R, double omega, double M, double c_s, double c_d, double omega_c) {
+    if (omega == 0.0) return R;
+    const double u = std::abs(omega);
+    return u == omega_c ? R - M * omega : sign_of(omega) * (u > omega_c ? c_d : c_s);
+}
+
+// General node with the stick band and a further smooth law (the bit, or the coupled contact): the sliding
+// torque of the band branch `f_band(u, slope)` and of the beyond branch `f_out(u, slope)` for u > 0, with lower
+// bounds f_min_band, f_min_out; the band is contact_speed(u) ≤ v_c, the beyond branch contact_speed(u) ≥ v_c
+// (contact_speed(u) = u for a node of its own; with the other component moving, the resultant). The node sticks
+// while |R| ≤ c_static (if can_stick) unless the beyond branch is consistent and was the previous one.
+template <class FB, class FO, class Speed>
+NodeSolution solve_band_node(double M, double R, double c_static, bool can_stick, double f_min_band, double f_min_out,
+                             FB&& f_band, FO&& f_out, Speed&& contact_speed, double v_c, double omega_prev) {
+    const double a = std::abs(R), s = sign_of(R);
+    const double guess = std::abs(omega_prev);
+    const bool prev_beyond = R * omega_prev > 0.0 && contact_speed(guess) > v_c;
+    double slope = 0.0;
+    const double u_out = a > f_min_out ? solve_sliding_speed(M, a, f_min_out, f_out, guess) : 0.0;
+    const bool out_ok = u_out > 0.0 && contact_speed(u_out) >= v_c;
+    if (can_stick && a <= c_static) {
+        if (prev_beyond && out_ok) return {s * u_out, s * f_out(u_out, slope)};
+        return {0.0, R};
+    }
+    const double u_band = a > f_min_band ? solve_sliding_speed(M, a, f_min_band, f_band, guess) : 0.0;
+    const bool band_ok = u_band > 0.0 && contact_speed(u_band) <= v_c;
+    if (out_ok && (prev_beyond || !band_ok)) return {s * u_out, s * f_out(u_out, slope)};
+    if (u_band > 0.0) return {s * u_band, s * f_band(u_band, slope)};
+    return {0.0, R};
 }
 
 }  // namespace drillstring

@@ -35,6 +35,8 @@ struct Grid {
     std::vector<double> node_static_above, node_dynamic_above;
 
     std::size_t nodes() const { return segments + 1; }
+    // Time between two updates of a node: on the diamond lattice each node is active every second step.
+    double update_interval() const { return 2.0 * dt; }
     double length() const { return node_depth.back(); }
     double total_static_capacity() const;  // Σ C_s: break-away torque of the whole string's side friction
 };

@@ -20,6 +20,12 @@ enum class BitModel : int {
     Regenerative = 2,       // seed 000: Detournay–Defourny depth of cut, Richard–Germay–Detournay forces
 };
 
+// The side-friction law (docs/numerics.md, "Side-friction models").
+enum class SideFrictionModel : int {
+    Ramp = 0,       // static → dynamic linearly over 0..ω_c (velocity weakening), set-valued at rest
+    StickBand = 1,  // seeds 000/001: set-valued in [−F_c, F_c] while |ω| < ω_c (stick, or slide against F_c), F_d beyond
+};
+
 enum class AxialTopMode : int {
     HoistVelocity = 0,  // block velocity hoist.velocity prescribed (downward positive)
     HookForce = 1,      // hook force hook.force prescribed
@@ -81,6 +87,7 @@ struct Parameters {
     // 1: side friction opposes the resultant contact velocity (r·ω, v) (coupled_friction.hpp); 0: the
     // torsional and axial laws act independently. Only with axial_enabled.
     int side_friction_coupling = 1;
+    int side_friction_model = static_cast<int>(SideFrictionModel::Ramp);
     // Solver and initial condition
     double solver_cell_length = 10.0;  // m
     double initial_speed = 0.0;        // rad/s

@@ -40,6 +40,11 @@ public:
     // Side friction coupled between rotation and axial motion (coupled_friction.hpp).
     bool coupled_friction() const { return axial() && params_.side_friction_coupling != 0; }
     double dt() const { return grid_.dt; }
+    // side_friction.model 1 with a band (ω_c > 0); with ω_c = 0 both models are the classical Coulomb law.
+    bool stick_band() const {
+        return params_.side_friction_model == static_cast<int>(SideFrictionModel::StickBand) &&
+               params_.side_friction_transition_speed > 0.0;
+    }
 
     void reset(double start_time);  // the initial state of initial.speed, inputs kept
     void set_inputs(const Inputs& in);  // validates (throws ParameterError)
@@ -68,25 +73,36 @@ private:
     Grid grid_;
     std::unique_ptr<BitLaw> bit_law_;
     State state_;      // everything but the waves, which live in waves_
-    WaveStore waves_;  // α, β per segment, updated in place
-    AxialGrid agrid_;   // axial.enabled = 1: the axial characteristic grid (same dt)
-    WaveStore awaves_;  // axial α, β
+    LatticeWaves waves_;  // the lattice wave per segment (wave.hpp), updated in place
+    AxialGrid agrid_;     // axial.enabled = 1: the axial characteristic grid (same dt)
+    LatticeWaves awaves_;  // axial lattice waves
+    // The axial lattice is shifted so that its bit node is active at the same steps as the torsional one
+    // (the bit-rock law couples them there): axial node j is active at step n iff j + n + shift is even.
+    unsigned axial_shift_ = 0;
     double buoyed_weight_ = 0.0;  // axial component of the string's buoyed weight, N
     // Coupled friction: the grids located on each other, and per-step scratch (rewritten before each read
     // within a step, so not part of the state).
     FrictionCoupling coupling_;
     std::vector<CrossMotion> cross_on_axial_, cross_on_torsion_;  // the other component per node
-    std::vector<double> axial_reaction_;                            // axial side friction per node, N
     std::vector<double> torsion_contact_;                           // r·ω per torsional node
     CoupledScratch torsion_scratch_, axial_scratch_;                 // working arrays of the batch solves
-    void step_axial();  // the axial half of step(): waves, top, bit (before the torsional nodes)
-    double interior_side_friction(std::size_t j) const;  // Q of interior node j (1..N−1) at the last step
+    void step_axial(std::int64_t n);  // the axial half of step n: waves, top, bit (before the torsional nodes)
+    // What node j sent into the segment below (α) and above (β) at its last update, recovered from the
+    // lattice waves and the speeds of its neighbours.
+    double sent_down(std::size_t j) const;
+    double sent_up(std::size_t j) const;
+    double interior_side_friction(std::size_t j) const;  // Q of interior node j (1..N−1) at its last update
     void torsion_as_cross();  // cross_on_axial_ from the torsional state at the start of the step
     void axial_as_cross();    // cross_on_torsion_ from the axial state just stepped
     // Pieces of a torsional step, shared by step() and step_pair().
-    EndNodeResult solve_top_node(const double* B) const;
-    EndNodeResult solve_bit_node(const double* A) const;
-    void commit_ends(const EndNodeResult& top, const EndNodeResult& bit, double* A, double* B);
+    EndNodeResult solve_top_node(double beta_in) const;
+    EndNodeResult solve_bit_node(double alpha_in) const;
+    void commit_top(const EndNodeResult& top);
+    void commit_bit(const EndNodeResult& bit);
+    // The end nodes of step n that are active: each reads and writes only its own lattice slot.
+    void step_ends(bool top, bool bit);
+    std::int64_t bit_update_index(std::int64_t n) const;  // the count of bit updates up to step n
+    void record_history();  // the regenerative bit's sample after a bit update
     // Two steps in one sweep over the string (torsional only, inputs held): bit-identical to two step()
     // calls, with half the memory traffic once the arrays leave the L1 cache.
     void step_pair();

@@ -1,50 +1,65 @@
-// Interior nodes: transport along the characteristics followed by the node solve with side friction.
+// Interior nodes on the diamond lattice of the characteristics.
 //
-// At Courant number 1 the wave update is an exact shift: node j receives α_in = a[j−1] from above and
-// β_in = b[j] from below. It then solves (ζ_a + ζ_b + d_j)·ω + Q(ω) = α_in − β_in with the Coulomb
-// inclusion (friction.hpp) and scatters a[j] ← β_in + 2ζ_b·ω, b[j−1] ← α_in − 2ζ_a·ω.
-// The friction is the node's source term; the transport itself carries no physics but the shift.
+// At Courant number 1 node j at step n+1 depends only on nodes j ± 1 at step n, so the nodes with j + n
+// even and those with j + n odd form two independent solutions. The core computes one of them: at step n
+// the nodes with j + n even are active (docs/numerics.md, "One sublattice"). Node j, active at step n+1,
+// receives α_in from node j−1 and β_in from node j+1 (both active at step n), solves
+// (ζ_a + ζ_b + d_j)·ω + Q(ω) = α_in − β_in with the Coulomb inclusion (friction.hpp) and sends
+// α_out = β_in + 2ζ_b·ω down, β_out = α_in − 2ζ_a·ω up.
 //
-// Storage (WaveStore): because transport is a shift, α is kept in a buffer whose window moves one slot
-// towards the front each step and β in one whose window moves one slot towards the back. Node j then
-// reads and writes the same two slots, A[j] and B[j] below, in place: one buffer each, no copy per step.
+// Storage (LatticeWaves): at any step every segment carries exactly one wave, the one the active node at
+// either end just sent into it: c[j] is α if node j was active at the last step, β if node j+1 was. Node j
+// reads α_in = c[j−1] and β_in = c[j] and writes β_out into c[j−1] and α_out into c[j]: in place, and the
+// nodes of one step touch disjoint pairs of slots.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "grid.hpp"
 
 namespace drillstring {
 
-class WaveStore {
-public:
-    void assign(const std::vector<double>& down, const std::vector<double>& up);
-    std::size_t segments() const { return n_; }
-    double down(std::size_t j) const { return a_[ao_ + j]; }  // α in segment j
-    double up(std::size_t j) const { return b_[bo_ + j]; }    // β in segment j
-    std::vector<double> down_vector() const;
-    std::vector<double> up_vector() const;
+// Whether node j is active at step n on a lattice whose nodes are shifted by `shift` (0 or 1).
+inline bool active_at(std::size_t j, std::int64_t n, unsigned shift = 0) {
+    return ((static_cast<std::uint64_t>(n) + j + shift) & 1u) == 0;
+}
 
-    // Windows for one step. A[j], j = 1..N: α_n[j−1] on entry (A[N] arrives at the bit), α_{n+1}[j] on
-    // exit; A[0] receives α_{n+1}[0] from the top. B[j], j = 0..N−1: β_n[j] on entry (B[0] arrives at the
-    // top), β_{n+1}[j−1] on exit; B[N] receives β_{n+1}[N−1] from the bit.
-    double* step_window_down();
-    double* step_window_up();
-    void finish_step();  // moves the windows: the step's outputs become the state
-    // Makes room for `steps` consecutive steps without moving the windows in between: the windows of
-    // step k are then step_window_down() − k and step_window_up() + k.
-    void reserve_steps(std::size_t steps);
+class LatticeWaves {
+public:
+    // The lattice wave per segment, as c[j] above.
+    void assign(std::vector<double> c) { c_ = std::move(c); }
+    std::size_t segments() const { return c_.size(); }
+    double operator[](std::size_t j) const { return c_[j]; }
+    double* data() { return c_.data(); }
+    const double* data() const { return c_.data(); }
+    const std::vector<double>& values() const { return c_; }
 
 private:
-    std::vector<double> a_, b_;
-    std::size_t n_ = 0, slack_ = 0, ao_ = 0, bo_ = 0;
+    std::vector<double> c_;
 };
 
-// Updates all interior nodes 1..N−1 (section joints included) in place.
-void update_interior(const Grid& g, double* A, double* B, double* speed, double omega_c);
-// The same restricted to nodes [j0, j1) (1 ≤ j0, j1 ≤ N): node updates are independent within a step,
-// so a step may be done in pieces, in any order of pieces.
-void update_interior_range(const Grid& g, double* A, double* B, double* speed, double omega_c, std::size_t j0,
-                           std::size_t j1);
+// α and β per segment at step n: the lattice wave where it is of that kind, 0 where the segment carries the
+// other one (down[j] = c[j] iff node j is active at n, up[j] = c[j] iff node j+1 is).
+void lattice_to_waves(const std::vector<double>& c, std::int64_t n, unsigned shift, std::vector<double>& down,
+                      std::vector<double>& up);
+// The inverse, a projection: per segment the wave of the kind the lattice carries there at step n (a full-grid
+// state, both α and β given, keeps the one of its sublattice).
+void waves_to_lattice(const std::vector<double>& down, const std::vector<double>& up, std::int64_t n, unsigned shift,
+                      std::vector<double>& c);
+
+// Updates the active interior nodes of step `n` (the step being made) among [j0, j1) (1 ≤ j0, j1 ≤ N) in place.
+// Nodes of one step are independent, so a step may be done in pieces, in any order of pieces.
+// `stick_band`: side_friction.model 1 (friction.hpp), else the ramp law.
+void update_interior_range(const Grid& g, double* c, double* speed, double omega_c, bool stick_band, std::int64_t n,
+                           std::size_t j0, std::size_t j1);
+inline void update_interior(const Grid& g, double* c, double* speed, double omega_c, bool stick_band, std::int64_t n) {
+    update_interior_range(g, c, speed, omega_c, stick_band, n, 1, g.segments);
+}
+
+// The first node ≥ j that is active at step n.
+inline std::size_t first_active(std::size_t j, std::int64_t n, unsigned shift = 0) {
+    return active_at(j, n, shift) ? j : j + 1;
+}
 
 }  // namespace drillstring
