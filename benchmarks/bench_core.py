@@ -1,4 +1,4 @@
-"""Benchmark of the C++ core against the NumPy reference (issue 2, section 6). Not a timed test.
+"""Benchmark of the C++ core against the NumPy reference. Not a timed test.
 
 For the default string (variable-table defaults: 2,300 m pipe + 200 m BHA) at 100, 1,000 and 10,000
 cells, with side friction active and the string sticking and slipping, this prints, measured in the
@@ -9,8 +9,11 @@ same run:
   * the real-time factor (simulated seconds per wall second),
   * the same for the NumPy reference (benchmarks/reference_numpy.py) and the ratio of the two.
 
-Targets reported against (not asserted): ≤ 0.5 ns per cell-update at ≥ 1,000 cells on one core,
-≥ 30× the NumPy implementation at 1,000 cells.
+and, in the same run, the axial cases of benchmarks/bench_axial.py (ns per node-update, torsional + axial nodes).
+
+Targets reported against (not asserted): ≤ 0.35 ns per cell-update at 1,000 and 10,000 cells on one core,
+≥ 30× the NumPy implementation at 1,000 cells; axial with independent friction ≤ 1 ns and with coupled
+friction ≤ 3 ns per node-update.
 
     python benchmarks/bench_core.py [--cells 100,1000,10000] [--repeats 7] [--json out.json]
 """
@@ -32,7 +35,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import reference_numpy as rn  # noqa: E402
 from drillstring import _core  # noqa: E402
 
-TARGET_NS = 0.5
+TARGET_NS = 0.35
+TARGET_AXIAL_NS = {"axial, independent friction": 1.0, "axial, coupled friction": 3.0}
 TARGET_RATIO = 30.0
 
 # The scenario: default geometry in a 0.5 rad inclined well (side friction on every node), driven
@@ -164,7 +168,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     info = machine_info()
-    print("drillstring core benchmark (issue 2, section 6)")
+    print("drillstring core benchmark")
     print(f"  CPU      : {info['cpu']} (family/model {info.get('cpu_family_model', '?')}, "
           f"{info.get('cpu_mhz', '?')} MHz{', virtualised' if info.get('hypervisor') else ''})")
     print(f"  cores    : {info['cores']} logical (affinity {info.get('affinity_cpus', '?')}); "
@@ -214,10 +218,23 @@ def main(argv=None):
         if row["cells"] == 1000:
             ok = row["ratio"] >= TARGET_RATIO
             print(f"  {row['cells']:>6} cells: {row['ratio']:.0f}x NumPy -> {'met' if ok else 'MISSED'}")
+    print()
+    import bench_axial  # noqa: E402  (the axial scenarios, same run)
+
+    axial_rows = []
+    print("axial dynamics (examples/off_bottom_aarsnes_shor.toml run in at 0.02 m/s), ns per node-update:")
+    for cell in (10.0, 1.0):
+        for name, extra in bench_axial.VARIANTS.items():
+            ns, rtf, nodes = bench_axial.measure({**bench_axial.SCENARIO, **extra, "solver.cell_length": cell},
+                                                 20000, 3)
+            target = TARGET_AXIAL_NS.get(name)
+            verdict = "" if target is None else f"  target <= {target} ns -> {'met' if ns <= target else 'MISSED'}"
+            print(f"  {cell:5.1f} m  {name:30s} {nodes:6d} nodes  {ns:7.2f} ns  real-time x {rtf:8.1f}{verdict}")
+            axial_rows.append(dict(cell=cell, variant=name, nodes=nodes, ns_per_node_update=ns, realtime_factor=rtf))
     print(f"load avg : {' '.join(f'{x:.2f}' for x in os.getloadavg())} (after)")
     if args.json:
         Path(args.json).write_text(json.dumps({"machine": info, "scenario": SCENARIO,
-                                               "inputs": INPUTS, "results": rows}, indent=2))
+                                               "inputs": INPUTS, "results": rows, "axial": axial_rows}, indent=2))
         print(f"results written to {args.json}")
 
 

@@ -32,7 +32,7 @@ OUTPUT_NAMES = (
     "topdrive.speed", "topdrive.torque", "bit.speed", "bit.torque", "topdrive.angle", "bit.angle",
     "string.twist", "side_friction.torque", "string.stuck_fraction", "bit.stuck", "string.energy",
 )
-INTEGER_PARAMETERS = ("topdrive.mode", "bit.model")
+INTEGER_PARAMETERS = ("topdrive.mode", "bit.model", "side_friction.model")
 
 
 SLIDE_ON_MARGIN = 1e-9  # docs/numerics.md: sliding on needs s·R above f(0+) by more than round-off
@@ -76,7 +76,10 @@ class Reference:
                 raise ValueError(f"unknown parameter {k!r}")
             p[k] = v
         for k in INTEGER_PARAMETERS:
-            p[k] = int(p[k])
+            if k in p:
+                p[k] = int(p[k])
+        if p.get("side_friction.model", 0) != 0 and p["side_friction.transition_speed"] > 0.0:
+            raise ValueError("side_friction.model: the reference implements the ramp law (0) only")
         self.p = p
         self.inputs = dict(idef)
         self.t0 = float(start_time)

@@ -93,7 +93,7 @@ double Simulator::interior_side_friction(std::size_t j) const {
     return above - below - grid_.node_viscous[j] * w;
 }
 
-void Simulator::torsion_as_cross() {
+void Simulator::torsion_as_cross(std::int64_t step) {
     const std::size_t n = grid_.segments;
     const std::vector<double>& w = state_.speed;
     for (std::size_t j = 0; j <= n; ++j) torsion_contact_[j] = coupling_.torsion_radius[j] * w[j];
@@ -103,7 +103,7 @@ void Simulator::torsion_as_cross() {
         const double q = j == 0 ? state_.top_side_friction : j == n ? state_.bit_side_friction : interior_side_friction(j);
         return capacity_share(q, grid_.node_static[j]);
     };
-    for (std::size_t k = 0; k < cross_on_axial_.size(); ++k) {
+    for (std::size_t k = first_active(0, step, axial_shift_); k < cross_on_axial_.size(); k += 2) {  // active nodes
         const DepthSample& at = coupling_.torsion_at_axial[k];
         CrossMotion c = cross_motion(sample_at(at, torsion_contact_.data()), 0.0);
         if (c.speed == 0.0)
@@ -113,17 +113,19 @@ void Simulator::torsion_as_cross() {
     }
 }
 
-void Simulator::axial_as_cross() {
+CrossMotion Simulator::axial_cross_at(std::size_t j) const {
     const std::vector<double>& v = state_.axial.speed;
     auto share = [&](std::size_t k) { return capacity_share(state_.axial.reaction[k], agrid_.node_static[k]); };
-    for (std::size_t j = 0; j < cross_on_torsion_.size(); ++j) {
-        const DepthSample& at = coupling_.axial_at_torsion[j];
-        CrossMotion c = cross_motion(sample_at(at, v.data()), 0.0);
-        if (c.speed == 0.0)  // the share matters only while the axial motion is at rest
-            c.share = at.weight == 0.0 ? share(at.lower)
-                                       : (1.0 - at.weight) * share(at.lower) + at.weight * share(at.lower + 1);
-        cross_on_torsion_[j] = c;
-    }
+    const DepthSample& at = coupling_.axial_at_torsion[j];
+    CrossMotion c = cross_motion(sample_at(at, v.data()), 0.0);
+    if (c.speed == 0.0)  // the share matters only while the axial motion is at rest
+        c.share = at.weight == 0.0 ? share(at.lower)
+                                   : (1.0 - at.weight) * share(at.lower) + at.weight * share(at.lower + 1);
+    return c;
+}
+
+void Simulator::axial_as_cross(std::int64_t step) {
+    for (std::size_t j = first_active(0, step); j < cross_on_torsion_.size(); j += 2) cross_on_torsion_[j] = axial_cross_at(j);
 }
 
 void Simulator::step_axial(std::int64_t step) {
@@ -135,7 +137,7 @@ void Simulator::step_axial(std::int64_t step) {
                               &coupling_.axial_joints, &axial_scratch_};
     const AxialContact* contact = nullptr;
     if (coupled_friction()) {
-        torsion_as_cross();
+        torsion_as_cross(step);
         contact_data.cross = cross_on_axial_.data();
         contact_data.radius = coupling_.axial_radius.data();
         contact = &contact_data;
@@ -177,7 +179,7 @@ void Simulator::step_axial(std::int64_t step) {
     double friction = 0.0;
     for (double q : a.reaction) friction += q;
     a.side_friction = friction;
-    if (contact) axial_as_cross();
+    if (contact) axial_as_cross(step);
 }
 
 void Simulator::set_inputs(const Inputs& in) {
@@ -185,23 +187,23 @@ void Simulator::set_inputs(const Inputs& in) {
     state_.inputs = in;
 }
 
-EndNodeResult Simulator::solve_top_node(double beta_in) const {
+EndNodeResult Simulator::solve_top_node(double beta_in, const CrossMotion* cross) const {
     // The top-drive inertia integrates the motor torque over both steps since its last update (the input is
     // held over each step): their mean.
     Inputs in = state_.inputs;
     in.motor_torque = 0.5 * (state_.top_pending_motor_torque + state_.inputs.motor_torque);
     if (coupled_friction()) {
-        const EndContact contact{&cross_on_torsion_.front(), coupling_.torsion_radius.front()};
+        const EndContact contact{cross ? cross : &cross_on_torsion_.front(), coupling_.torsion_radius.front()};
         return solve_top(params_, grid_, in, beta_in, state_.speed.front(), state_.top_wave_torque, &contact);
     }
     return solve_top(params_, grid_, in, beta_in, state_.speed.front(), state_.top_wave_torque);
 }
 
-EndNodeResult Simulator::solve_bit_node(double alpha_in) const {
+EndNodeResult Simulator::solve_bit_node(double alpha_in, const CrossMotion* cross) const {
     const State& s = state_;
     const double w_bit_old = s.speed.back();
     if (axial()) {
-        const EndContact contact_data{coupled_friction() ? &cross_on_torsion_.back() : nullptr,
+        const EndContact contact_data{coupled_friction() ? (cross ? cross : &cross_on_torsion_.back()) : nullptr,
                                       coupled_friction() ? coupling_.torsion_radius.back() : 0.0};
         const EndContact* contact = coupled_friction() ? &contact_data : nullptr;
         if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
@@ -354,7 +356,10 @@ Outputs Simulator::outputs() const {
     o.topdrive_torque = s.top_torque;
     o.topdrive_angle = s.top_angle;
     if (started && !active_at(0, s.step)) {
-        const EndNodeResult r = solve_top_node(waves_[0]);
+        // With coupled friction the axial motion at the node from the state (the scratch of the last step is
+        // not part of it).
+        const CrossMotion cross = coupled_friction() ? axial_cross_at(0) : CrossMotion{};
+        const EndNodeResult r = solve_top_node(waves_[0], &cross);
         o.topdrive_speed = ahead(s.speed.front(), r.omega);
         o.topdrive_torque = ahead(s.top_torque, r.torque);
         o.topdrive_angle = s.top_angle + 0.25 * h * (s.speed.front() + r.omega);
@@ -364,7 +369,8 @@ Outputs Simulator::outputs() const {
     o.bit_torque = s.bit_torque;
     o.bit_angle = s.bit_angle;
     if (started && !active_at(n, s.step)) {
-        const EndNodeResult r = solve_bit_node(waves_[n - 1]);
+        const CrossMotion cross = coupled_friction() ? axial_cross_at(n) : CrossMotion{};
+        const EndNodeResult r = solve_bit_node(waves_[n - 1], &cross);
         o.bit_speed = ahead(s.speed.back(), r.omega);
         o.bit_torque = ahead(s.bit_torque, r.torque);
         o.bit_angle = s.bit_angle + 0.25 * h * (s.speed.back() + r.omega);

@@ -92,11 +92,15 @@ private:
     double sent_down(std::size_t j) const;
     double sent_up(std::size_t j) const;
     double interior_side_friction(std::size_t j) const;  // Q of interior node j (1..N−1) at its last update
-    void torsion_as_cross();  // cross_on_axial_ from the torsional state at the start of the step
-    void axial_as_cross();    // cross_on_torsion_ from the axial state just stepped
+    // cross_on_axial_ of the axial nodes active at step n from the torsional state at the start of the step;
+    // cross_on_torsion_ of the torsional nodes active at step n from the axial state just stepped.
+    void torsion_as_cross(std::int64_t n);
+    void axial_as_cross(std::int64_t n);
+    CrossMotion axial_cross_at(std::size_t j) const;  // the axial motion at torsional node j, from the state
     // Pieces of a torsional step, shared by step() and step_pair().
-    EndNodeResult solve_top_node(double beta_in) const;
-    EndNodeResult solve_bit_node(double alpha_in) const;
+    // `cross`: the axial motion at the node (coupled friction); nullptr takes that of the step.
+    EndNodeResult solve_top_node(double beta_in, const CrossMotion* cross = nullptr) const;
+    EndNodeResult solve_bit_node(double alpha_in, const CrossMotion* cross = nullptr) const;
     void commit_top(const EndNodeResult& top);
     void commit_bit(const EndNodeResult& bit);
     // The end nodes of step n that are active: each reads and writes only its own lattice slot.
