@@ -119,6 +119,7 @@ function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM)
     target_compile_options(${_target} PRIVATE -Wall -Wextra)
     # Self-contained: the C++ runtime is linked in, only fmi* symbols are exported, nothing undefined
     # beyond libc/libm.
+    target_compile_definitions(${_target} PRIVATE DS_FMU_STATIC_CXX_RUNTIME)  # src/fmi/runtime_cleanup.hpp
     target_link_options(${_target} PRIVATE
       -static-libstdc++ -static-libgcc
       -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/exports.map

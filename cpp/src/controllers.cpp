@@ -16,6 +16,8 @@ using detail::require_finite;
 using detail::require_range;
 
 constexpr double kMaxDelaySamples = 1e6;
+// Sample indices stay exact integers in a double.
+constexpr double kMaxSamples = 9.0e15;
 
 }  // namespace
 
@@ -102,6 +104,28 @@ void Controller::set_state(const ControllerState& s) {
         (s.delay_line.size() > 0 && s.delay_pos >= s.delay_line.size()) || (s.delay_line.empty() && s.delay_pos != 0))
         throw StateError("the controller state has a delay line of " + std::to_string(s.delay_line.size()) +
                          " samples; this controller has " + std::to_string(tuning_.delay_samples));
+    for (double x : {s.first_time, s.last_call, s.output, s.integral, s.lowpass, s.hp_input, s.hp_output,
+                     s.command_prev, s.speed_command, s.torque_filtered})
+        if (!std::isfinite(x)) throw StateError("the controller state has a non-finite value");
+    for (double x : s.delay_line)
+        if (!std::isfinite(x)) throw StateError("the controller state has a non-finite value in its delay line");
+    if (s.samples < 0 || static_cast<double>(s.samples) > kMaxSamples)
+        throw StateError("the controller state has a sample count of " + std::to_string(s.samples) +
+                         " (must be in [0, 9e15])");
+    if (!s.started && s.samples != 0)
+        throw StateError("the controller state has taken samples but was never stepped");
+    if (s.started) {
+        // step() leaves the sample grid just past its last call: instants 0 .. samples-1 are at or before
+        // last_call, instant `samples` after it (within the tolerance of the sampling loop).
+        const double h = params_.sample_period;
+        const double tol = 1e-6 * h + 1e-12 * std::fabs(s.last_call);
+        const double last_taken = s.first_time + static_cast<double>(s.samples - 1) * h;
+        const double next = s.first_time + static_cast<double>(s.samples) * h;
+        if (s.samples < 1 || !(last_taken <= s.last_call + tol) || !(next > s.last_call - tol))
+            throw StateError("the controller state's sample count " + std::to_string(s.samples) + " and first sample time " +
+                             g(s.first_time) + " s do not fit its last call at " + g(s.last_call) + " s (sample period " +
+                             g(h) + " s)");
+    }
     state_ = s;
 }
 
@@ -130,10 +154,17 @@ double Controller::step(double t, double sp, double w, double tau) {
         throw ParameterError("time", "must not go back: " + g(t) + " is before the previous call at " + g(s.last_call));
     s.last_call = std::fmax(s.last_call, t);
     const double tol = 1e-9 * h + 1e-12 * std::fabs(t);
-    while (s.first_time + static_cast<double>(s.samples) * h <= t + tol) {
-        sample(sp, w, tau);
-        ++s.samples;
-    }
+    // n = the last instant t_first + n·h ≤ t (within tol), from the grid formula; the sampling loop then
+    // runs a counted number of times, whatever the restored state held.
+    const double lim = t + tol;
+    const double q = std::floor((lim - s.first_time) / h);
+    if (!(q <= kMaxSamples))
+        throw ParameterError("time", g(t) + " is more than 9e15 sample periods (controller.sample_period = " + g(h) +
+                                         " s) after the first sample at " + g(s.first_time));
+    std::int64_t n = static_cast<std::int64_t>(std::fmax(q, -1.0));
+    while (s.first_time + static_cast<double>(n + 1) * h <= lim) ++n;
+    while (n >= 0 && s.first_time + static_cast<double>(n) * h > lim) --n;
+    for (; s.samples <= n; ++s.samples) sample(sp, w, tau);
     return s.output;
 }
 
@@ -303,6 +334,7 @@ ControllerState deserialize_controller_state(const std::uint8_t* data, std::size
     if (r.u64() != kVersion) throw StateError("serialized controller state: unsupported format version");
     ControllerState s;
     const std::uint64_t flags = r.u64();
+    if (flags > 3u) throw StateError("serialized controller state: invalid flags");
     s.started = flags & 1u;
     s.saturated = flags & 2u;
     s.samples = static_cast<std::int64_t>(r.u64());

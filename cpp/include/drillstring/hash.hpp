@@ -1,4 +1,4 @@
-// FNV-1a (64 bit) over NUL-terminated text fields, and the GUID form of two such hashes. The variable
+// FNV-1a (64 bit) over NUL-terminated text fields or raw bytes, and the GUID form of two such hashes. The variable
 // tables hash their entries with it to make the FMU instantiation tokens (GUIDs): any change of a name,
 // unit, causality, range or default changes the token.
 #pragma once
@@ -15,6 +15,12 @@ struct Fnv1a {
         const std::size_t n = std::strlen(s) + 1;
         for (std::size_t i = 0; i < n; ++i) {
             h ^= static_cast<unsigned char>(s[i]);
+            h *= 1099511628211ull;
+        }
+    }
+    void add(const std::uint8_t* p, std::size_t n) {  // raw bytes (the checksum of a serialized state)
+        for (std::size_t i = 0; i < n; ++i) {
+            h ^= p[i];
             h *= 1099511628211ull;
         }
     }

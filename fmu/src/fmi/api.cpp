@@ -344,9 +344,14 @@ Status do_step(const Call& c, double t, double h, bool no_set_fmu_state_prior, c
 
 namespace {
 // The common part of FMI 2's get*Status: the trace and the out-argument; Discard with `why` if the call
-// does not ask for what the FMU can answer.
+// does not ask for what the FMU can answer; Error if `kind` is none of fmi2StatusKind's four values.
 bool begin_status(const Call& c, Instance& i, int kind, const void* value, bool asks_for_it, const char* why) {
     trace(i, "%s(s=%d)", c.function, kind);
+    constexpr int kStatusKinds = 4;  // fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated
+    if (kind < 0 || kind >= kStatusKinds)
+        throw FmuError("s = " + std::to_string(kind) +
+                       " is not an fmi2StatusKind (0 fmi2DoStepStatus, 1 fmi2PendingStatus, 2 fmi2LastSuccessfulTime, "
+                       "3 fmi2Terminated)");
     require(value, c.spelling.values);
     if (!asks_for_it) i.log(kLogStatusWarning, Status::Discard, std::string(c.function) + ": " + why);
     return asks_for_it;

@@ -2,11 +2,13 @@
 // forwards to the version-neutral API (api.hpp), whose call names its row of allowed modes
 // (call_modes.hpp); what is FMI 2's own here is the instantiation's callbacks and the Model Exchange
 // functions this FMU does not provide.
+#include <cstring>
 #include <string>
 #include <type_traits>
 
 #include "fmi/api.hpp"
 #include "fmi/importer_strings.hpp"
+#include "fmi/runtime_cleanup.hpp"
 #include "fmi2Functions.h"
 
 namespace api = drillstring::fmu::api;
@@ -17,6 +19,16 @@ namespace {
 static_assert(std::is_same_v<fmi2Integer, std::int32_t> && std::is_same_v<fmi2ValueReference, std::uint32_t> &&
                   std::is_same_v<fmi2Real, double>,
               "fmi2 types as the version-neutral API takes them");
+
+// An enum-typed argument as the integer the caller passed: the bytes are copied, never read as the enum,
+// because a value outside the enumerators (a careless or hostile importer) is undefined behaviour to load.
+template <class Enum>
+int raw_enum(const Enum& e) {
+    static_assert(std::is_enum_v<Enum> && sizeof(Enum) == sizeof(int), "an FMI enum is passed as an int");
+    int v;
+    std::memcpy(&v, &e, sizeof v);
+    return v;
+}
 
 fmi2Status to_fmi2(Status s) { return static_cast<fmi2Status>(static_cast<int>(s)); }
 
@@ -69,7 +81,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     (void)visible;
     try {
         const Logger logger(functions, instanceName);
-        const char* refusal = fmuType != fmi2CoSimulation
+        const char* refusal = raw_enum(fmuType) != static_cast<int>(fmi2CoSimulation)
                                   ? "fmuType must be fmi2CoSimulation: this FMU has no Model Exchange interface"
                                   : nullptr;
         return api::instantiate({2, instanceName, "GUID", fmuGUID, refusal, "fmuResourceLocation",
@@ -236,25 +248,30 @@ fmi2Status fmi2CancelStep(fmi2Component c) {
 }
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status* value) {
-    return to_fmi2(api::no_status(DS_FMI_CALL(c, fmi2GetStatus), s, value, kNoPending));
+    return to_fmi2(api::no_status(DS_FMI_CALL(c, fmi2GetStatus), raw_enum(s), value, kNoPending));
 }
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real* value) {
-    return to_fmi2(api::status_last_successful_time(DS_FMI_CALL(c, fmi2GetRealStatus), s, s == fmi2LastSuccessfulTime,
-                                                    value, "only fmi2LastSuccessfulTime is a Real status"));
+    const int kind = raw_enum(s);
+    return to_fmi2(api::status_last_successful_time(DS_FMI_CALL(c, fmi2GetRealStatus), kind,
+                                                    kind == static_cast<int>(fmi2LastSuccessfulTime), value,
+                                                    "only fmi2LastSuccessfulTime is a Real status"));
 }
 
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer* value) {
-    return to_fmi2(api::no_status(DS_FMI_CALL(c, fmi2GetIntegerStatus), s, value, "FMI 2.0 defines no Integer status"));
+    return to_fmi2(
+        api::no_status(DS_FMI_CALL(c, fmi2GetIntegerStatus), raw_enum(s), value, "FMI 2.0 defines no Integer status"));
 }
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean* value) {
-    return to_fmi2(api::status_terminated(DS_FMI_CALL(c, fmi2GetBooleanStatus), s, s == fmi2Terminated, value,
+    const int kind = raw_enum(s);
+    return to_fmi2(api::status_terminated(DS_FMI_CALL(c, fmi2GetBooleanStatus), kind,
+                                          kind == static_cast<int>(fmi2Terminated), value,
                                           "only fmi2Terminated is a Boolean status"));
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String* value) {
-    return to_fmi2(api::no_status(DS_FMI_CALL(c, fmi2GetStringStatus), s, value, kNoPending));
+    return to_fmi2(api::no_status(DS_FMI_CALL(c, fmi2GetStringStatus), raw_enum(s), value, kNoPending));
 }
 
 }  // extern "C"

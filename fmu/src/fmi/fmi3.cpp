@@ -9,6 +9,7 @@
 
 #include "fmi/api.hpp"
 #include "fmi/importer_strings.hpp"
+#include "fmi/runtime_cleanup.hpp"
 #include "fmi3Functions.h"
 
 namespace api = drillstring::fmu::api;

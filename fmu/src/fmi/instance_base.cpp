@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "drillstring/errors.hpp"
+#include "drillstring/hash.hpp"
 
 namespace drillstring::fmu {
 
@@ -86,15 +87,37 @@ void InstanceBase::set_experiment(double start_time, bool stop_defined, double s
     stop_time_ = stop_defined ? stop_time : 0.0;
 }
 
-void write_state_header(ByteWriter& w, const StateFormat& f, const std::string& token, Mode mode) {
+namespace {
+constexpr std::size_t kChecksumBytes = 8;
+
+std::uint64_t state_checksum(const std::uint8_t* head, std::size_t head_size, const std::uint8_t* payload,
+                             std::size_t payload_size) {
+    Fnv1a h{kFnvOffsetBasis};
+    h.add(head, head_size);
+    h.add(payload, payload_size);
+    return h.h;
+}
+}  // namespace
+
+std::vector<std::uint8_t> frame_state(const StateFormat& f, const std::string& token, Mode mode,
+                                      const std::vector<std::uint8_t>& payload) {
+    ByteWriter w;
     w.raw(reinterpret_cast<const std::uint8_t*>(f.magic), 8);
     w.u32(f.version);
+    w.str(f.model);
     w.str(token);
     w.u32(static_cast<std::uint32_t>(mode));
+    w.u64(payload.size());
+    const std::size_t head = w.out.size();
+    w.u64(state_checksum(w.out.data(), head, payload.data(), payload.size()));
+    w.raw(payload.data(), payload.size());
+    return std::move(w.out);
 }
 
-Mode read_state_header(ByteReader& r, const StateFormat& f, const std::string& token) {
-    if (!r.p || r.left < 8 || std::memcmp(r.p, f.magic, 8) != 0)
+FramedState read_state_frame(const std::uint8_t* data, std::size_t size, const StateFormat& f,
+                             const std::string& token) {
+    ByteReader r{data, size, "the serialized FMU state"};
+    if (!data || size < 8 || std::memcmp(data, f.magic, 8) != 0)
         throw StateError(std::string("not a serialized ") + f.model + " FMU state (bad magic bytes)");
     r.p += 8;
     r.left -= 8;
@@ -102,13 +125,55 @@ Mode read_state_header(ByteReader& r, const StateFormat& f, const std::string& t
     if (version != f.version)
         throw StateError("serialized FMU state format " + std::to_string(version) + " is not supported (expected " +
                          std::to_string(f.version) + ")");
+    if (r.str() != f.model)
+        throw StateError(std::string("the serialized FMU state is not one of model ") + f.model);
     if (r.str() != token)
         throw StateError("the serialized FMU state comes from another build of the FMU (instantiation token differs)");
     const std::uint32_t mode = r.u32();
-    if (mode != static_cast<std::uint32_t>(Mode::Instantiated) && mode != static_cast<std::uint32_t>(Mode::Initialization) &&
-        mode != static_cast<std::uint32_t>(Mode::Step) && mode != static_cast<std::uint32_t>(Mode::Terminated))
-        throw StateError("the serialized FMU state has an invalid mode");
-    return static_cast<Mode>(mode);
+    const std::uint64_t length = r.u64();
+    const std::size_t head = size - r.left;
+    const std::uint64_t checksum = r.u64();
+    if (length > r.left)
+        throw StateError("the serialized FMU state is truncated: " + std::to_string(r.left) +
+                         " payload bytes where its header says " + std::to_string(length));
+    if (length < r.left)
+        throw StateError("the serialized FMU state has trailing bytes: " + std::to_string(r.left) +
+                         " payload bytes where its header says " + std::to_string(length));
+    if (checksum != state_checksum(data, head, r.p, r.left))
+        throw StateError("the serialized FMU state fails its checksum (corrupted bytes)");
+    bool known = false;
+    for (Mode m : {Mode::Instantiated, Mode::Initialization, Mode::Step, Mode::Terminated})
+        known = known || mode == static_cast<std::uint32_t>(m);
+    if (!known)
+        throw StateError("the serialized FMU state has mode " + std::to_string(mode) +
+                         ", not one a state can be taken in (1 Instantiated, 2 Initialization, 4 Step, 8 Terminated)");
+    r.what = "the payload of the serialized FMU state";
+    return {static_cast<Mode>(mode), r};
+}
+
+void check_state_mode(Mode mode, bool built, const char* built_thing) {
+    const bool needs = mode == Mode::Step || mode == Mode::Terminated;
+    if (needs && !built)
+        throw StateError(std::string("the serialized FMU state is in ") + to_string(mode) + " but has no " +
+                         built_thing);
+    if (!needs && built)
+        throw StateError(std::string("the serialized FMU state is in ") + to_string(mode) + " but has a " +
+                         built_thing + " (built only by exitInitializationMode)");
+}
+
+bool read_state_flag(ByteReader& r, const char* what) {
+    const std::uint8_t b = r.u8();
+    if (b > 1) throw StateError(std::string("the serialized FMU state has ") + what + " = " + std::to_string(b) +
+                                " (a flag: 0 or 1)");
+    return b == 1;
+}
+
+void check_state_experiment(double start_time, bool stop_defined, double stop_time) {
+    try {
+        check_experiment(start_time, stop_defined, stop_time);
+    } catch (const FmuError& e) {
+        throw StateError(std::string("the serialized FMU state has an invalid experiment: ") + e.what());
+    }
 }
 
 }  // namespace drillstring::fmu

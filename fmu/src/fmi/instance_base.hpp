@@ -8,6 +8,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "drillstring/bytes.hpp"
 #include "fmi/description.hpp"
@@ -100,16 +101,35 @@ protected:
 };
 
 // --- serialized FMU states
-// Every model's bytes begin with the same framing: 8 magic bytes, the format version (u32), the
-// instantiation token (a string: the bytes restore only into the same build) and the mode (u32).
+// Every model's bytes are framed the same way, so that no corrupted, truncated or foreign byte string is
+// taken for a state:
+//   magic (8 bytes) | format version (u32) | model identifier (string) | instantiation token (string) |
+//   mode (u32) | payload length (u64) | checksum (u64) | payload (the model's part)
+// Strings are a u64 length and the bytes. The checksum is FNV-1a (64 bit) over every byte before it and
+// the payload: a flipped bit anywhere is refused before any field is read. The token makes the bytes
+// restore only into the same build of the FMU.
 struct StateFormat {
     const char* magic;      // 8 bytes, the last one NUL
     std::uint32_t version;  // of the model's format
-    const char* model;      // the model identifier, for messages
+    const char* model;      // the model identifier
 };
-void write_state_header(ByteWriter& w, const StateFormat& f, const std::string& token, Mode mode);
-// Reads and checks the framing from the start of `r` (StateError saying what is wrong) and returns the
-// mode; `r` then stands at the model's part.
-Mode read_state_header(ByteReader& r, const StateFormat& f, const std::string& token);
+std::vector<std::uint8_t> frame_state(const StateFormat& f, const std::string& token, Mode mode,
+                                      const std::vector<std::uint8_t>& payload);
+
+// The framing checked (StateError saying what is wrong): the mode it holds and a reader over the payload.
+struct FramedState {
+    Mode mode;
+    ByteReader payload;
+};
+FramedState read_state_frame(const std::uint8_t* data, std::size_t size, const StateFormat& f,
+                             const std::string& token);
+
+// A state in Step Mode or Terminated has its model built (the simulator, the control law); one in
+// Instantiated or Initialization Mode has not. StateError if `mode` and `built` disagree.
+void check_state_mode(Mode mode, bool built, const char* built_thing);
+// A 0/1 byte of a serialized state (StateError naming `what` otherwise).
+bool read_state_flag(ByteReader& r, const char* what);
+// The experiment of a serialized state, checked as setupExperiment checks it (StateError).
+void check_state_experiment(double start_time, bool stop_defined, double stop_time);
 
 }  // namespace drillstring::fmu

@@ -46,11 +46,10 @@ bool same_parameters(const Parameters& a, const Parameters& b) {
 
 // Little-endian, the same bytes on every host (drillstring/bytes.hpp).
 using Writer = ByteWriter;
-struct Reader : ByteReader {
-    Reader(const std::uint8_t* data, std::size_t size) : ByteReader{data, size, "the serialized FMU state"} {}
-};
+using Reader = ByteReader;
 
-constexpr StateFormat kStateFormat{"DSFMUST", 2, kModelIdentifier};  // format 2: sections carry youngs_modulus
+// Format 3: the checked framing of fmi/instance_base.hpp (length, checksum, model identifier).
+constexpr StateFormat kStateFormat{"DSFMUST", 3, kModelIdentifier};
 
 std::size_t parameter_count() {
     std::size_t n = 0;
@@ -496,7 +495,6 @@ void Instance::set_state(const Snapshot& s) {
 
 std::vector<std::uint8_t> Instance::serialize(const Snapshot& s) const {
     Writer w;
-    write_state_header(w, kStateFormat, instantiation_token(), s.mode);
     write_parameters(w, s.params);
     w.str(s.case_file);
     for (std::size_t i = 0; i < variable_count(); ++i) {
@@ -514,13 +512,17 @@ std::vector<std::uint8_t> Instance::serialize(const Snapshot& s) const {
         w.bytes(core.data(), core.size());
         w.f64(s.remainder);
     }
-    return std::move(w.out);
+    return frame_state(kStateFormat, instantiation_token(), s.mode, w.out);
 }
 
+// Every field is checked as the call that sets it checks it (parameters and inputs by their ranges, the
+// experiment as setupExperiment does), the mode against whether there is a simulator, and the simulator's
+// part by building it: its parameters, its grid, the core state against that grid, the time.
 Instance::SnapshotPtr Instance::deserialize(const std::uint8_t* data, std::size_t size) const {
-    Reader r{data, size};
+    FramedState framed = read_state_frame(data, size, kStateFormat, instantiation_token());
+    Reader& r = framed.payload;
     SnapshotPtr s(new Snapshot());
-    s->mode = read_state_header(r, kStateFormat, instantiation_token());
+    s->mode = framed.mode;
     s->params = read_parameters(r);
     s->case_file = r.str();
     for (std::size_t i = 0; i < variable_count(); ++i) {
@@ -528,16 +530,31 @@ Instance::SnapshotPtr Instance::deserialize(const std::uint8_t* data, std::size_
         if (v.causality == Causality::Input) set_input(s->inputs, v, r.f64());
     }
     s->start_time = r.f64();
-    s->stop_defined = r.u8() != 0;
+    s->stop_defined = read_state_flag(r, "stopTimeDefined");
     s->stop_time = r.f64();
-    s->has_sim = r.u8() != 0;
+    check_state_experiment(s->start_time, s->stop_defined, s->stop_time);
+    s->has_sim = read_state_flag(r, "the simulator flag");
+    check_state_mode(s->mode, s->has_sim, "simulator");
     if (s->has_sim) {
         s->sim_params = read_parameters(r);
         s->grid_key = r.u64();
         const std::vector<std::uint8_t> core = r.bytes();
         s->core = drillstring::deserialize(core.data(), core.size(), s->grid_key);
         s->remainder = r.f64();
-        if (!std::isfinite(s->remainder)) throw StateError("the serialized FMU state has an invalid time");
+        if (s->core.start_time != s->start_time)
+            throw StateError("the serialized FMU state's simulator starts at " + g17(s->core.start_time) +
+                             " but its experiment at " + g17(s->start_time));
+        if (s->core.step < 0)
+            throw StateError("the serialized FMU state has a negative step count (" + std::to_string(s->core.step) + ")");
+        Simulator probe(s->sim_params, s->core.start_time);  // ParameterError naming a bad value
+        if (probe.grid_key() != s->grid_key)
+            throw StateError("the serialized FMU state's grid does not follow from its parameters");
+        // doStep leaves the time past the last internal step in [0, dt), less a rounding of its floor().
+        const double dt = probe.dt();
+        if (!(s->remainder >= -1e-6 * dt && s->remainder < dt))
+            throw StateError("the serialized FMU state has a time past its last internal step of " + g17(s->remainder) +
+                             " s (must be in [0, dt = " + g17(dt) + "))");
+        probe.set_state(s->core);  // the core state against its grid: sizes, finite values, inputs
     }
     if (r.left != 0) throw StateError("the serialized FMU state has trailing bytes");
     return s;

@@ -348,12 +348,11 @@ typename TableInstance<M>::Parameters TableInstance<M>::read_parameters(ByteRead
     return p;
 }
 
-// The framing (write_state_header), the parameters, the inputs, the experiment and time, then the law's
+// The framing (frame_state), the parameters, the inputs, the experiment and time, then the law's
 // parameters and state if it was built.
 template <class M>
 std::vector<std::uint8_t> TableInstance<M>::serialize(const Snapshot& s) const {
     ByteWriter w;
-    write_state_header(w, M::kStateFormat, M::token(), s.mode);
     write_parameters(w, s.params);
     for (double x : s.inputs) w.f64(x);
     w.f64(s.start_time);
@@ -365,31 +364,42 @@ std::vector<std::uint8_t> TableInstance<M>::serialize(const Snapshot& s) const {
         write_parameters(w, s.law_params);
         w.bytes(M::serialize(s.law_state));
     }
-    return std::move(w.out);
+    return frame_state(M::kStateFormat, M::token(), s.mode, w.out);
 }
 
+// Every field checked as the call that sets it checks it, the mode against whether the law is built, the
+// time against the experiment, and the law's state by restoring it (M::restore refuses what does not fit).
 template <class M>
 typename TableInstance<M>::SnapshotPtr TableInstance<M>::deserialize(const std::uint8_t* data,
                                                                       std::size_t size) const {
-    ByteReader r{data, size, "the serialized FMU state"};
+    FramedState framed = read_state_frame(data, size, M::kStateFormat, M::token());
+    ByteReader& r = framed.payload;
     SnapshotPtr s(new Snapshot());
-    s->mode = read_state_header(r, M::kStateFormat, M::token());
+    s->mode = framed.mode;
     s->params = read_parameters(r);
     for (double& x : s->inputs) x = r.f64();
     s->start_time = r.f64();
-    s->stop_defined = r.u8() != 0;
+    s->stop_defined = read_state_flag(r, "stopTimeDefined");
     s->stop_time = r.f64();
     s->time = r.f64();
-    s->has_law = r.u8() != 0;
+    check_state_experiment(s->start_time, s->stop_defined, s->stop_time);
+    s->has_law = read_state_flag(r, "the control-law flag");
+    check_state_mode(s->mode, s->has_law, "control law");
     if (s->has_law) {
         s->law_params = read_parameters(r);
         const auto b = r.bytes();
         s->law_state = M::deserialize(b.data(), b.size());
         M::restore(s->law_params, s->law_state);  // the state fits these parameters
     }
-    bool finite = std::isfinite(s->time) && std::isfinite(s->start_time);
+    bool finite = std::isfinite(s->time);
     for (double x : s->inputs) finite = finite && std::isfinite(x);
     if (!finite) throw StateError("the serialized FMU state has an invalid time or input");
+    if (s->time < s->start_time || (s->stop_defined && s->time > s->stop_time + 1e-6 * (1.0 + std::fabs(s->stop_time))))
+        throw StateError("the serialized FMU state's time " + g17(s->time) + " is outside its experiment [" +
+                         g17(s->start_time) + ", " + (s->stop_defined ? g17(s->stop_time) : std::string("open")) + "]");
+    if (!s->has_law && s->time != s->start_time)
+        throw StateError("the serialized FMU state's time " + g17(s->time) + " is not its start time " +
+                         g17(s->start_time) + " before exitInitializationMode");
     if (r.left != 0) throw StateError("the serialized FMU state has trailing bytes");
     return s;
 }

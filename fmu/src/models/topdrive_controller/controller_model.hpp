@@ -35,7 +35,7 @@ struct ControllerModel {
     using LawState = ControllerState;
     static constexpr std::size_t kInputCount = 3;  // setpoint.speed, measured.speed, measured.torque
     using Inputs = std::array<double, kInputCount>;
-    static constexpr StateFormat kStateFormat{"DSTDCST", 1, kControllerModelIdentifier};
+    static constexpr StateFormat kStateFormat{"DSTDCST", 2, kControllerModelIdentifier};
 
     static const ControllerVariable* variables() { return controller_variables(); }
     static std::size_t variable_count() { return controller_variable_count(); }

@@ -36,7 +36,7 @@ struct WobModel {
     using LawState = WobLawState;
     static constexpr std::size_t kInputCount = 1;  // measured.bit_speed
     using Inputs = std::array<double, kInputCount>;
-    static constexpr StateFormat kStateFormat{"DSWOBCS", 1, kWobModelIdentifier};
+    static constexpr StateFormat kStateFormat{"DSWOBCS", 2, kWobModelIdentifier};
 
     static const WobVariable* variables() { return wob_variables(); }
     static std::size_t variable_count() { return wob_variable_count(); }
