@@ -5,8 +5,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <sstream>
 #include <string>
+#include <thread>
 
 #include "drillstring/boundary.hpp"
 #include "drillstring/errors.hpp"
@@ -39,11 +45,15 @@ std::vector<double> to_vector(const py::handle& obj, const std::string& name) {
 }
 
 double to_number(const py::handle& obj, const std::string& name) {
-    if (py::isinstance<py::bool_>(obj) || py::isinstance<py::int_>(obj) || py::isinstance<py::float_>(obj))
-        return obj.cast<double>();
     try {
+        if (py::isinstance<py::bool_>(obj) || py::isinstance<py::float_>(obj)) return obj.cast<double>();
+        // An int beyond the range of a double (10**400) is an OverflowError of float(): a ValueError naming it.
         return py::float_(py::reinterpret_borrow<py::object>(obj)).cast<double>();
-    } catch (py::error_already_set&) {
+    } catch (py::error_already_set& e) {
+        if (e.matches(PyExc_OverflowError))
+            throw py::value_error(name + ": the value is too large for a floating-point number (at most about 1.8e308)");
+        throw py::value_error(name + ": must be a number, got " + std::string(py::str(py::type::of(obj))));
+    } catch (py::cast_error&) {
         throw py::value_error(name + ": must be a number, got " + std::string(py::str(py::type::of(obj))));
     }
 }
@@ -91,6 +101,9 @@ Parameters parameters_from(const py::dict& params, const py::object& sections, c
         set_parameter(p, *v, to_number(item.second, name));
     }
     if (!sections.is_none()) {
+        if (!py::isinstance<py::iterable>(sections) || py::isinstance<py::str>(sections) || py::isinstance<py::dict>(sections))
+            throw py::value_error("sections: must be a sequence of dicts (one per section), got " +
+                                  std::string(py::str(py::type::of(sections))));
         std::size_t i = 0;
         for (auto item : sections) {
             if (!py::isinstance<py::dict>(item)) throw py::value_error("sections: each section must be a dict");
@@ -99,7 +112,10 @@ Parameters parameters_from(const py::dict& params, const py::object& sections, c
         if (p.sections.empty()) throw py::value_error("sections: must not be empty when given");
     }
     if (!profile.is_none()) {
-        auto d = profile.cast<py::dict>();
+        if (!py::isinstance<py::dict>(profile))
+            throw py::value_error("side_friction_profile: must be a dict with depth, static and dynamic, got " +
+                                  std::string(py::str(py::type::of(profile))));
+        auto d = py::reinterpret_borrow<py::dict>(profile);
         for (auto item : d) {
             const std::string key = py::str(item.first);
             if (key != "depth" && key != "static" && key != "dynamic")
@@ -146,12 +162,130 @@ struct PyState {
     std::uint64_t grid_key;
 };
 
+// Bounded work per call (docs/python-api.md "Limits"): a step, advance_to or run that would take more cell
+// updates (steps × cells) than this is refused before it starts, with the estimate; about 3 hours at 1e8
+// updates/s. A longer simulation is run in parts (each part can be interrupted with Ctrl-C).
+constexpr double kMaxCellUpdates = 1e12;
+constexpr double kCellUpdatesPerSecond = 1e8;  // a rough rate of one core, for the message
+// A run's recorded samples (every input and output per sample) must fit in this many bytes.
+constexpr double kMaxResultBytes = 4.0 * (1ull << 30);
+// Ctrl-C is looked at after about this many cell updates (a fraction of a second).
+constexpr double kCellUpdatesPerSignalCheck = 2e7;
+
+std::string g(double x) {
+    std::ostringstream os;
+    os.precision(3);
+    os << x;
+    return os.str();
+}
+
+void check_work(const char* what, double steps, std::size_t cells) {
+    const double updates = steps * static_cast<double>(cells);
+    if (!(updates <= kMaxCellUpdates)) {
+        std::ostringstream os;
+        os << what << ": " << g(steps) << " steps of " << cells << " cells are " << g(updates)
+           << " cell updates (about " << g(updates / kCellUpdatesPerSecond / 3600.0)
+           << " h), more than the limit of " << g(kMaxCellUpdates) << " per call; simulate in parts";
+        throw py::value_error(os.str());
+    }
+}
+
+// Whether the interpreter has a pending signal (Ctrl-C): checked with the GIL, raised as its exception.
+void check_signals() {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
+
+// sim.step(n) in parts, looking at Ctrl-C between them: an interrupt leaves the simulator after a whole
+// step (a consistent state) and raises KeyboardInterrupt. Called without the GIL.
+void step_interruptibly(Simulator& sim, std::int64_t n) {
+    const double cells = static_cast<double>(std::max<std::size_t>(sim.grid().segments, 1));
+    const auto chunk = static_cast<std::int64_t>(std::max(1.0, kCellUpdatesPerSignalCheck / cells));
+    while (n > 0) {
+        const std::int64_t k = std::min(n, chunk);
+        sim.step(k);
+        n -= k;
+        if (n > 0) check_signals();
+    }
+}
+
 class Core {
 public:
     Core(const py::dict& params, const py::object& sections, const py::object& profile, double start_time)
         : sim_(parameters_from(params, sections, profile), start_time) {}
 
+    // One method at a time uses the simulator (the thread model of docs/python-api.md): a call from another
+    // thread waits, without the GIL, until the running one is done; a call from the thread already inside
+    // (a progress callback calling back into its own Simulator) is refused with RuntimeError.
+    class Use {
+    public:
+        explicit Use(const Core& c) : c_(c) {
+            if (c.owner_.load() == std::this_thread::get_id())
+                throw std::runtime_error(
+                    "this Simulator is busy in this thread (a progress callback cannot use the simulator it reports "
+                    "on)");
+            if (!c.mutex_.try_lock()) {
+                py::gil_scoped_release release;
+                c.mutex_.lock();
+            }
+            c.owner_.store(std::this_thread::get_id());
+        }
+        ~Use() {
+            c_.owner_.store(std::thread::id());
+            c_.mutex_.unlock();
+        }
+        Use(const Use&) = delete;
+        Use& operator=(const Use&) = delete;
+
+    private:
+        const Core& c_;
+    };
+
+    void step(long long n) {
+        if (n < 0) throw py::value_error("n: must be >= 0");
+        Use use(*this);
+        check_work("step(n)", static_cast<double>(n), sim_.grid().segments);
+        py::gil_scoped_release release;
+        step_interruptibly(sim_, n);
+    }
+
+    // Simulator::advance_to's rule (the last step at or before t), with the work checked before it starts.
+    std::int64_t advance_to(double t) {
+        if (!std::isfinite(t)) throw py::value_error("t: must be finite, got " + g(t));
+        Use use(*this);
+        const double steps = std::floor((t - sim_.state().start_time) / sim_.dt() + 1e-9);
+        const double todo = steps - static_cast<double>(sim_.step_count());
+        if (!(todo > 0.0)) return 0;
+        check_work(("advance_to(" + g(t) + ")").c_str(), todo, sim_.grid().segments);
+        const auto n = static_cast<std::int64_t>(todo);
+        py::gil_scoped_release release;
+        step_interruptibly(sim_, n);
+        return n;
+    }
+
+    void reset(double t0) {
+        Use use(*this);
+        sim_.reset(t0);
+    }
+    double dt() const {
+        Use use(*this);
+        return sim_.dt();
+    }
+    double time() const {
+        Use use(*this);
+        return sim_.time();
+    }
+    std::int64_t step_count() const {
+        Use use(*this);
+        return sim_.step_count();
+    }
+    py::dict profile() const {
+        Use use(*this);
+        return profile_dict(sim_.profile());
+    }
+
     void set_input(const std::string& name, const py::handle& value) {
+        Use use(*this);
         const VariableInfo& v = lookup(name);
         if (v.causality != Causality::Input) throw py::value_error("'" + name + "' is not an input");
         Inputs in = sim_.inputs();
@@ -161,6 +295,7 @@ public:
     static void set_input_value(Inputs& in, const VariableInfo& v, double x) { drillstring::set_input(in, v, x); }
 
     double get(const std::string& name) const {
+        Use use(*this);
         const VariableInfo& v = lookup(name);
         switch (v.causality) {
             case Causality::Input: return get_input(sim_.inputs(), v);
@@ -170,6 +305,7 @@ public:
     }
 
     py::dict outputs() const {
+        Use use(*this);
         const Outputs o = sim_.outputs();
         py::dict d;
         for (std::size_t i = 0; i < variable_count(); ++i) {
@@ -180,6 +316,7 @@ public:
     }
 
     py::dict parameters() const {
+        Use use(*this);
         py::dict d;
         for (std::size_t i = 0; i < variable_count(); ++i) {
             const VariableInfo& v = variable_table()[i];
@@ -192,6 +329,7 @@ public:
     }
 
     py::dict grid() const {
+        Use use(*this);
         const Grid& g = sim_.grid();
         py::dict d;
         d["dt"] = g.dt;
@@ -265,9 +403,29 @@ public:
             spec.inputs.push_back(std::move(s));
         }
         if (!profile_times.is_none()) spec.profile_times = to_vector(profile_times, "profile_times");
-        std::function<bool(double)> cb;
-        if (!progress.is_none()) cb = [progress](double f) { return !py::bool_(progress(f)).equal(py::bool_(false)); };
-        RunResult r = drillstring::run(sim_, spec, cb);
+        Use use(*this);
+        check_run(spec);
+        // The run goes without the GIL; the callback takes it to look at Ctrl-C and call `progress`. An
+        // exception there (KeyboardInterrupt, an error of `progress`) stops the run after a whole step and
+        // is raised when the run has returned.
+        std::exception_ptr pending;
+        auto cb = [&progress, &pending](double f) {
+            py::gil_scoped_acquire gil;
+            try {
+                if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+                if (!progress.is_none()) return !py::bool_(progress(f)).equal(py::bool_(false));
+                return true;
+            } catch (...) {
+                pending = std::current_exception();
+                return false;
+            }
+        };
+        RunResult r;
+        {
+            py::gil_scoped_release release;
+            r = drillstring::run(sim_, spec, cb);
+        }
+        if (pending) std::rethrow_exception(pending);
         py::dict d;
         d["time"] = to_array(r.time);
         for (std::size_t i = 0; i < r.variables.size(); ++i) d[r.variables[i]->name] = to_array(r.values[i]);
@@ -285,16 +443,47 @@ public:
         return d;
     }
 
-    PyState get_state() const { return {sim_.state(), sim_.grid_key()}; }
+    // The work (steps × cells) and the memory of the recorded samples, before the run starts.
+    void check_run(const RunSpec& spec) const {
+        // Values run() refuses itself are left to it (its messages).
+        if (!std::isfinite(spec.t_end) || !(spec.output_interval > 0.0) || !std::isfinite(spec.output_interval))
+            return;
+        const double span = spec.t_end - sim_.time();
+        if (!(span > 0.0)) return;
+        check_work(("t_end = " + g(spec.t_end)).c_str(), std::ceil(span / sim_.dt()), sim_.grid().segments);
+        std::size_t recorded = 1;  // time
+        for (std::size_t i = 0; i < variable_count(); ++i) {
+            const Causality c = variable_table()[i].causality;
+            recorded += c == Causality::Input || c == Causality::Output;
+        }
+        const double samples = std::floor(span / spec.output_interval) + 1.0;
+        const double bytes = samples * static_cast<double>(recorded) * 8.0;
+        if (!(bytes <= kMaxResultBytes)) {
+            std::ostringstream os;
+            os << "output_interval = " << g(spec.output_interval) << " s over " << g(span) << " s: " << g(samples)
+               << " samples of " << recorded << " variables need " << g(bytes / (1ull << 30))
+               << " GiB, more than the limit of " << g(kMaxResultBytes / (1ull << 30))
+               << " GiB; use a longer output_interval";
+            throw py::value_error(os.str());
+        }
+    }
+
+    PyState get_state() const {
+        Use use(*this);
+        return {sim_.state(), sim_.grid_key()};
+    }
     void set_state(const PyState& s) {
+        Use use(*this);
         if (s.grid_key != sim_.grid_key()) throw py::value_error("state belongs to a simulator with another grid");
         sim_.set_state(s.state);
     }
     py::bytes serialize_state() const {
+        Use use(*this);
         const auto bytes = sim_.serialize_state();
         return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     }
     void deserialize_state(const py::bytes& b) {
+        Use use(*this);
         const std::string s = b;
         sim_.deserialize_state(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
     }
@@ -304,6 +493,8 @@ public:
 
 private:
     Simulator sim_;
+    mutable std::mutex mutex_;
+    mutable std::atomic<std::thread::id> owner_{};
 };
 
 }  // namespace
@@ -416,31 +607,18 @@ PYBIND11_MODULE(_core, m) {
         .def(py::init<const py::dict&, const py::object&, const py::object&, double>(), py::arg("parameters"),
              py::arg("sections") = py::none(), py::arg("side_friction_profile") = py::none(),
              py::arg("start_time") = 0.0)
-        .def_property_readonly("dt", [](const Core& c) { return c.sim().dt(); })
-        .def_property_readonly("time", [](const Core& c) { return c.sim().time(); })
-        .def_property_readonly("step_count", [](const Core& c) { return c.sim().step_count(); })
+        .def_property_readonly("dt", &Core::dt)
+        .def_property_readonly("time", &Core::time)
+        .def_property_readonly("step_count", &Core::step_count)
         .def("set_input", &Core::set_input, py::arg("name"), py::arg("value"))
         .def("get", &Core::get, py::arg("name"))
         .def("outputs", &Core::outputs)
         .def("parameters", &Core::parameters)
         .def("grid", &Core::grid)
-        .def("profile", [](const Core& c) { return profile_dict(c.sim().profile()); })
-        .def(
-            "step",
-            [](Core& c, long long n) {
-                if (n < 0) throw py::value_error("n: must be >= 0");
-                py::gil_scoped_release release;
-                c.sim().step(n);
-            },
-            py::arg("n") = 1)
-        .def(
-            "advance_to",
-            [](Core& c, double t) {
-                py::gil_scoped_release release;
-                return c.sim().advance_to(t);
-            },
-            py::arg("t"))
-        .def("reset", [](Core& c, double t0) { c.sim().reset(t0); }, py::arg("start_time") = 0.0)
+        .def("profile", &Core::profile)
+        .def("step", &Core::step, py::arg("n") = 1)
+        .def("advance_to", &Core::advance_to, py::arg("t"))
+        .def("reset", &Core::reset, py::arg("start_time") = 0.0)
         .def("run", &Core::run, py::arg("t_end"), py::arg("output_interval"), py::arg("inputs") = py::dict(),
              py::arg("profile_times") = py::none(), py::arg("progress") = py::none())
         .def("get_state", &Core::get_state)

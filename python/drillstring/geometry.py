@@ -82,7 +82,7 @@ def section_dicts(sections: Optional[Iterable[SectionLike]]) -> Optional[List[di
     """Sections (dataclasses or dicts) as the plain dicts the core takes; ``None`` stays ``None``."""
     if sections is None:
         return None
-    if isinstance(sections, (dict, str, bytes)):
+    if isinstance(sections, (dict, str, bytes)) or not isinstance(sections, Iterable):
         raise ValueError("sections: must be a list of sections (top first), not a single "
                          f"{type(sections).__name__}")
     out = []

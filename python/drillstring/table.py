@@ -165,6 +165,9 @@ def check_number(name: str, value: object) -> float:
         raise ValueError(f"{name}: must be a number, got {value!r}")
     try:
         return float(value)
+    except OverflowError:  # an int beyond a double, 10**400
+        raise ValueError(f"{name}: the value is too large for a floating-point number "
+                         "(at most about 1.8e308)") from None
     except (TypeError, ValueError):
         raise ValueError(f"{name}: must be a number, got {value!r}") from None
 

@@ -38,6 +38,8 @@ def read_toml(path: Union[str, Path], what: str = "file", error: Type[ValueError
         raise error(f"{path}: not valid TOML ({e})") from None
     except UnicodeDecodeError as e:
         raise error(f"{path}: not valid TOML (not UTF-8 text: {e.reason} at byte {e.start})") from None
+    except RecursionError:  # arrays or inline tables nested deeper than the parser can follow
+        raise error(f"{path}: not valid TOML (nested too deeply for the parser)") from None
 
 
 def suggestion(name: str, known: Iterable[str]) -> str:

@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from .errors import default_out_dir
+
 DESCRIPTION = """\
 Run a sweep (a [sweep] table over a base case file; docs/analysis.md) and write into --out:
 points/*.json (one file per finished point: metrics or the error), sweep.nc (or sweep.npz + sweep.json
@@ -47,7 +49,7 @@ def run_map(args: argparse.Namespace) -> int:
     if args.linear_resolution < 2:
         raise ValueError(f"--linear-resolution: must be >= 2, got {args.linear_resolution}")
     sweep = load_sweep(args.sweep)
-    out = args.out if args.out is not None else Path("out") / sweep.name
+    out = args.out if args.out is not None else default_out_dir(sweep.name)
     progress = sys.stderr.isatty() if args.progress is None else args.progress
     res = run_sweep(sweep, out, scheduler=args.scheduler, workers=args.workers, serial=args.serial,
                     progress=progress, retry_failed=args.retry_failed, plot=not args.no_plot,

@@ -11,7 +11,7 @@ from typing import Tuple
 
 import numpy as np
 
-from .errors import UserError
+from .errors import UserError, default_out_dir
 
 
 def parse_assignment(text: str) -> Tuple[str, float]:
@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
                                    profile_times=[t for t in case.profile_times if t <= case.t_end]
                                    if case.profile_times is not None else None).validate()
 
-    out = args.out if args.out is not None else Path("out") / case.name
+    out = args.out if args.out is not None else default_out_dir(case.name)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
