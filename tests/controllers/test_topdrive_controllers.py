@@ -5,11 +5,13 @@ against the in-process string."""
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 import pytest
 
 import drillstring as ds
+from drillstring import _core
 from drillstring import controllers as C
 
 ZETA = ds.sections_of()[0]["impedance"]  # default 5" pipe
@@ -259,3 +261,23 @@ def test_closed_loop_refuses_other_top_drive_modes_and_bad_controllers():
         C.closed_loop(lambda t, m: "x", SHORT, t_end=1.0, setpoint=1.0)
     with pytest.raises(ValueError, match="motor_torque is the controller's output"):
         C.closed_loop(C.StiffPI(ZETA, I_TD), SHORT, t_end=1.0, setpoint=1.0, inputs={"topdrive.motor_torque": 1.0})
+
+
+def test_a_restored_state_whose_sample_counter_or_first_time_does_not_fit_is_refused():
+    """The endless-loop reproducers: a sample counter of INT64_MIN or a first sample time of -1e300 made
+    step() loop for good (the sample instant never passed t); they are refused on restore, and a state that
+    is consistent keeps working."""
+    c = _core.Controller({"controller.sample_period": 0.01})
+    for k in range(5):
+        c.step(k * 0.01, 5.0, 4.0, 1e3)
+    raw = c.serialize_state()  # magic (8), version (u64), flags (u64), samples (i64), first time (f64), ...
+    for offset, fmt, value, match in ((24, "<q", -2**63, "sample count"), (24, "<q", 10**12, "do not fit"),
+                                      (32, "<d", -1e300, "do not fit"), (32, "<d", float("nan"), "non-finite"),
+                                      (16, "<Q", 9, "invalid flags")):
+        b = bytearray(raw)
+        struct.pack_into(fmt, b, offset, value)
+        with pytest.raises(ValueError, match=match):
+            c.deserialize_state(bytes(b))
+    c.deserialize_state(raw)
+    assert c.samples == 5
+    c.step(0.05, 5.0, 4.0, 1e3)
