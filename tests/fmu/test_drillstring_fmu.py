@@ -708,3 +708,26 @@ def test_fifty_instances_alive_at_once_match_one_at_a_time(unpacked, version):
         assert np.array_equal(np.array(rows[i]), alone[i]), i
         inst.free()
     assert len({a[-1][OUTPUTS.index("topdrive.torque")] for a in alone}) == 50  # really 50 different cases
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_a_case_file_header_of_50000_dotted_parts_is_refused_at_once(unpacked, version, tmp_path):
+    """The case-file reader was quadratic in the parts of a table header (25 s in exitInitializationMode for
+    50,000 parts); a header or dotted key has at most 64 parts, each step of its path costs its own part."""
+    import time
+
+    deep = tmp_path / "deep.toml"
+    deep.write_text("[" + ".".join(f"p{i}" for i in range(50_000)) + "]\nx = 1\n")
+    ok = tmp_path / "ok.toml"
+    ok.write_text("[" + ".".join(f"p{i}" for i in range(60)) + "]\nx = 1\n")
+    inst = Fmu(unpacked, version)
+    inst.set({**case(1, 0)[0], "case.file": str(deep)})
+    inst.enter()
+    t0 = time.perf_counter()
+    expect_error(inst, inst.fmu.exitInitializationMode, match="more than 64 parts")
+    assert time.perf_counter() - t0 < 2.0
+    inst.reset()
+    inst.set({**case(1, 0)[0], "case.file": str(ok)})  # deep but allowed: read, its table ignored
+    inst.enter()
+    inst.fmu.exitInitializationMode()
+    inst.free()

@@ -24,6 +24,7 @@ const char* Value::kind_name() const {
 namespace {
 
 constexpr std::size_t kMaxDepth = 64;  // nesting of arrays / inline tables
+constexpr std::size_t kMaxKeyParts = 64;  // parts of a dotted key or table header (each one a level of nesting)
 
 Value make_table(int line) {
     Value v;
@@ -163,6 +164,8 @@ private:
         while (true) {
             skip_ws();
             if (peek() != '.') break;
+            if (parts.size() >= kMaxKeyParts)
+                fail("a dotted key or table header of more than " + std::to_string(kMaxKeyParts) + " parts");
             ++pos_;
             skip_ws();
             parts.push_back(parse_simple_key());
@@ -187,7 +190,7 @@ private:
         pos_ += array ? 2 : 1;
 
         Value* t = &root;
-        for (std::size_t i = 0; i + 1 < key.size(); ++i) t = descend_for_header(*t, key[i], join(key, i + 1));
+        for (std::size_t i = 0; i + 1 < key.size(); ++i) t = descend_for_header(*t, key, i);
         const std::string& last = key.back();
         Table& parent = *t->table;
         auto it = parent.find(last);
@@ -229,7 +232,9 @@ private:
     }
     // One step of a header path: into a table (created implicitly) or into the last element of an array
     // of tables.
-    Value* descend_for_header(Value& t, const std::string& part, const std::string& path) {
+    // The path of the message (key[0..i]) is joined only for the message: each step costs its own part.
+    Value* descend_for_header(Value& t, const std::vector<std::string>& key, std::size_t i) {
+        const std::string& part = key[i];
         Table& tab = *t.table;
         auto it = tab.find(part);
         if (it == tab.end()) {
@@ -241,7 +246,7 @@ private:
         Value& v = it->second;
         if (v.kind == Value::Kind::Array && v.array_of_tables) return &v.array->back();
         if (v.kind != Value::Kind::Table || v.inline_table)
-            fail("'" + path + "' is already defined (line " + std::to_string(v.line) + ") as " +
+            fail("'" + join(key, i + 1) + "' is already defined (line " + std::to_string(v.line) + ") as " +
                  (v.inline_table ? "an inline table" : v.kind_name()) + " and cannot hold a table");
         return &v;
     }
