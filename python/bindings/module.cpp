@@ -209,10 +209,42 @@ void step_interruptibly(Simulator& sim, std::int64_t n) {
     }
 }
 
+// Memory of a simulator, estimated before its grid is built: about 128 bytes per torsional cell, about 400
+// with axial waves (measured: 120 and 391), at most kMaxSimulatorBytes per simulator.
+constexpr double kBytesPerCell = 128.0, kBytesPerCellAxial = 400.0;
+constexpr double kMaxSimulatorBytes = 2.0 * (1ull << 30);
+
+// The cell count of the grid build_grid makes from `p` (one cell per dt of the fastest section's wave),
+// refused with the estimate and the smallest cell length that fits if it needs more than the limit.
+const Parameters& check_memory(const Parameters& p) {
+    double c_max = 0.0;
+    const std::vector<Section> secs = p.effective_sections();
+    for (const Section& s : secs)
+        if (s.length > 0.0) c_max = std::max(c_max, s.wave_speed());
+    if (!(c_max > 0.0) || !std::isfinite(c_max)) return p;  // the core refuses such sections itself
+    const double dt_target = p.solver_cell_length / c_max;
+    double cells = 0.0;
+    for (const Section& s : secs)
+        if (s.length > 0.0) cells += std::max(1.0, std::round(s.travel_time() / dt_target));
+    const bool axial = p.axial_enabled != 0;
+    const double per_cell = axial ? kBytesPerCellAxial : kBytesPerCell;
+    const double bytes = cells * per_cell;
+    if (!(bytes <= kMaxSimulatorBytes)) {
+        std::ostringstream os;
+        os << "solver.cell_length: " << g(p.solver_cell_length) << " m gives about " << g(cells) << " cells, about "
+           << g(bytes / (1ull << 30)) << " GiB (" << per_cell << " bytes per cell" << (axial ? " with axial waves" : "")
+           << "), more than the limit of " << g(kMaxSimulatorBytes / (1ull << 30))
+           << " GiB per simulator; must be at least about " << g(p.solver_cell_length * bytes / kMaxSimulatorBytes)
+           << " m for this string";
+        throw py::value_error(os.str());
+    }
+    return p;
+}
+
 class Core {
 public:
     Core(const py::dict& params, const py::object& sections, const py::object& profile, double start_time)
-        : sim_(parameters_from(params, sections, profile), start_time) {}
+        : sim_(check_memory(parameters_from(params, sections, profile)), start_time) {}
 
     // One method at a time uses the simulator (the thread model of docs/python-api.md): a call from another
     // thread waits, without the GIL, until the running one is done; a call from the thread already inside

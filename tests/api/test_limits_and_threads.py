@@ -165,3 +165,13 @@ def test_a_state_from_another_thread_restores_bit_for_bit():
     sim.set_state(state[0])
     sim.step(10)
     assert np.array_equal(list(a.outputs().values()), list(sim.outputs().values()))
+
+
+@pytest.mark.parametrize("axial", [0, 1])
+def test_a_tiny_cell_length_is_refused_with_the_memory_estimate_before_anything_is_allocated(axial):
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match=r"solver.cell_length: .* GiB .* more than the limit of 2 GiB per "
+                                         r"simulator; must be at least about"):
+        ds.Simulator({"pipe.length": 2200.0, "solver.cell_length": 0.00013, "axial.enabled": axial})
+    assert time.perf_counter() - t0 < 1.0
+    ds.Simulator({"pipe.length": 2200.0, "solver.cell_length": 0.05, "axial.enabled": axial})  # fits
