@@ -108,9 +108,9 @@ double WobLaw::step(double t, double w) {
 void WobLaw::set_state(const WobLawState& s) {
     for (double x : {s.start_time, s.last_call, s.bit_speed, s.output})
         if (!std::isfinite(x)) throw StateError("the WOB law state has a non-finite value");
-    if (s.samples < 0 || static_cast<double>(s.samples) > kMaxSamples + 1.0)
-        throw StateError("the WOB law state has a sample count of " + std::to_string(s.samples) +
-                         " (must be in [0, 9e15])");
+    if (s.samples < 0) throw StateError("the WOB law state has a negative sample count");
+    if (static_cast<double>(s.samples) > kMaxSamples + 1.0)
+        throw StateError("the WOB law state has a sample count of " + std::to_string(s.samples) + " (more than 9e15)");
     if (!s.started && s.samples != 0) throw StateError("the WOB law state has taken samples but was never stepped");
     if (s.output < 0.0) throw StateError("the WOB law state has a negative weight on bit");
     state_ = s;

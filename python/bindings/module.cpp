@@ -500,6 +500,29 @@ public:
         }
     }
 
+    // What Simulator::set_state does not check of a state from outside (a PyState or bytes): the step
+    // counter, the start time and every scalar finite, the bit history within the steps taken.
+    static void check_state(const State& st) {
+        if (st.step < 0 || static_cast<double>(st.step) > 9.0e15)
+            throw py::value_error("state: step count " + std::to_string(st.step) + " is not in [0, 9e15]");
+        if (!std::isfinite(st.start_time)) throw py::value_error("state: the start time is not finite");
+        const AxialState& a = st.axial;
+        for (double x : {st.top_wave_torque, st.bit_wave_torque, st.top_torque, st.bit_torque, st.top_angle,
+                         st.bit_angle, st.top_side_friction, st.bit_side_friction, a.bit_position, a.top_position,
+                         a.hook_load, a.bit_weight, a.depth_of_cut, a.cutting_delay, a.contact_force,
+                         a.bit_torque_capacity, a.side_friction})
+            if (!std::isfinite(x)) throw py::value_error("state: holds a non-finite value");
+        for (const auto* v : {&a.down, &a.up, &a.speed})
+            for (double x : *v)
+                if (!std::isfinite(x)) throw py::value_error("state: holds a non-finite axial wave or speed");
+        for (const auto* v : {&a.history_angle, &a.history_position})
+            for (double x : *v)
+                if (!std::isfinite(x)) throw py::value_error("state: holds a non-finite bit history");
+        if (a.history_first_step < 0 || a.history_first_step > st.step + 1)
+            throw py::value_error("state: the bit history starts at step " + std::to_string(a.history_first_step) +
+                                  ", not within the " + std::to_string(st.step) + " steps taken");
+    }
+
     PyState get_state() const {
         Use use(*this);
         return {sim_.state(), sim_.grid_key()};
@@ -507,6 +530,7 @@ public:
     void set_state(const PyState& s) {
         Use use(*this);
         if (s.grid_key != sim_.grid_key()) throw py::value_error("state belongs to a simulator with another grid");
+        check_state(s.state);
         sim_.set_state(s.state);
     }
     py::bytes serialize_state() const {
@@ -517,7 +541,9 @@ public:
     void deserialize_state(const py::bytes& b) {
         Use use(*this);
         const std::string s = b;
-        sim_.deserialize_state(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+        const State st = deserialize(reinterpret_cast<const std::uint8_t*>(s.data()), s.size(), sim_.grid_key());
+        check_state(st);
+        sim_.set_state(st);
     }
 
     Simulator& sim() { return sim_; }

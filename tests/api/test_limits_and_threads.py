@@ -175,3 +175,21 @@ def test_a_tiny_cell_length_is_refused_with_the_memory_estimate_before_anything_
         ds.Simulator({"pipe.length": 2200.0, "solver.cell_length": 0.00013, "axial.enabled": axial})
     assert time.perf_counter() - t0 < 1.0
     ds.Simulator({"pipe.length": 2200.0, "solver.cell_length": 0.05, "axial.enabled": axial})  # fits
+
+
+def test_state_bytes_with_a_forged_step_count_or_start_time_are_refused_and_the_simulator_keeps_its_state():
+    import struct
+
+    sim = ds.Simulator(SHORT)
+    sim.step(10)
+    raw = sim.serialize_state()  # magic (8), format (u32), grid key (u64), step (i64), start time (f64), ...
+    before = sim.outputs()
+    for offset, fmt, value, match in ((20, "<q", -5, "step count"), (20, "<q", 2**62, "step count"),
+                                      (28, "<d", float("nan"), "start time")):
+        b = bytearray(raw)
+        struct.pack_into(fmt, b, offset, value)
+        with pytest.raises(ValueError, match=match):
+            sim.deserialize_state(bytes(b))
+    assert sim.outputs() == before and sim.step_count == 10
+    sim.deserialize_state(raw)
+    assert sim.step_count == 10
