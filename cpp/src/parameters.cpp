@@ -25,9 +25,30 @@ void require_finite_positive(double x, const std::string& name, bool allow_zero)
 
 }  // namespace
 
+// Bounds that keep what is derived from a section finite and sensible: its torsional wave speed
+// c = sqrt(G/rho) (the time step is a cell length over the fastest c), and a length of at least a
+// millimetre (a section's cells are a whole number of time steps long; a shorter one would make dt vanish).
+constexpr double kMinSectionLength = 1e-3;            // m
+constexpr double kMinWaveSpeed = 10.0, kMaxWaveSpeed = 1e5;  // m/s; steel about 3,200
+
+void check_wave_speed(double density, double shear_modulus, const std::string& name) {
+    const double c = std::sqrt(shear_modulus / density);
+    if (!(c >= kMinWaveSpeed && c <= kMaxWaveSpeed))
+        throw ParameterError(name, "= " + num(shear_modulus) + " Pa with density " + num(density) +
+                                       " kg/m3 gives a wave speed sqrt(G/rho) of " + num(c) +
+                                       " m/s; it must be in [10, 1e5] m/s");
+}
+
+void check_min_length(double length, const std::string& name, bool allow_zero) {
+    if (length > 0.0 && length < kMinSectionLength)
+        throw ParameterError(name, std::string(allow_zero ? "must be 0 or at least" : "must be at least") +
+                                       " 0.001 m, got " + num(length));
+}
+
 void validate_section(const Section& s, const std::string& prefix, bool allow_zero_length) {
     require_finite_positive(s.length, prefix + ".length", allow_zero_length);
     if (s.length > 1e5) throw ParameterError(prefix + ".length", "must be <= 100000 m, got " + num(s.length));
+    check_min_length(s.length, prefix + ".length", allow_zero_length);
     require_finite_positive(s.outer_diameter, prefix + ".outer_diameter", false);
     if (s.outer_diameter > 2.0)
         throw ParameterError(prefix + ".outer_diameter", "must be in (0, 2] m, got " + num(s.outer_diameter));
@@ -36,8 +57,14 @@ void validate_section(const Section& s, const std::string& prefix, bool allow_ze
         throw ParameterError(prefix + ".inner_diameter", "must be in [0, outer_diameter = " +
                                                              num(s.outer_diameter) + "), got " + num(s.inner_diameter));
     require_finite_positive(s.density, prefix + ".density", false);
+    if (s.density > 3e4) throw ParameterError(prefix + ".density", "must be in (0, 30000] kg/m3, got " + num(s.density));
     require_finite_positive(s.shear_modulus, prefix + ".shear_modulus", false);
+    if (s.shear_modulus > 1e13)
+        throw ParameterError(prefix + ".shear_modulus", "must be in (0, 1e13] Pa, got " + num(s.shear_modulus));
+    check_wave_speed(s.density, s.shear_modulus, prefix + ".shear_modulus");
     require_finite_positive(s.youngs_modulus, prefix + ".youngs_modulus", true);  // 0: material.youngs_modulus
+    if (s.youngs_modulus > 1e13)
+        throw ParameterError(prefix + ".youngs_modulus", "must be in [0, 1e13] Pa, got " + num(s.youngs_modulus));
 }
 
 std::vector<Section> Parameters::effective_sections() const {
@@ -76,6 +103,11 @@ void validate(const Parameters& p) {
                              "must be in [0, side_friction.static_coefficient = " +
                                  num(p.side_friction_static_coefficient) + "], got " +
                                  num(p.side_friction_dynamic_coefficient));
+    if (p.sections.empty()) {
+        check_wave_speed(p.material_density, p.material_shear_modulus, "material.shear_modulus");
+        check_min_length(p.pipe_length, "pipe.length", false);
+        check_min_length(p.bha_length, "bha.length", true);
+    }
     if (p.sections.empty() && p.mud_density >= p.material_density)
         throw ParameterError("mud.density", "must be in [0, material.density = " + num(p.material_density) +
                                                 "), got " + num(p.mud_density));

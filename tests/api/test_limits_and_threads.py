@@ -193,3 +193,17 @@ def test_state_bytes_with_a_forged_step_count_or_start_time_are_refused_and_the_
     assert sim.outputs() == before and sim.step_count == 10
     sim.deserialize_state(raw)
     assert sim.step_count == 10
+
+
+@pytest.mark.parametrize("parameters, sections, match", [
+    ({"material.density": 1e-300, "mud.density": 0.0, "material.shear_modulus": 1e13}, None,
+     "material.shear_modulus: .* wave speed"),
+    ({}, [{"length": 1000.0, "outer_diameter": 0.127, "inner_diameter": 0.1, "density": 1e-10,
+           "shear_modulus": 1e300}], r"sections\[0\].shear_modulus"),
+    ({}, [{"length": 1e-300, "outer_diameter": 0.127, "inner_diameter": 0.1}], r"sections\[0\].length"),
+    ({"pipe.length": 1e-300}, None, "pipe.length: must be at least 0.001 m"),
+])
+def test_values_that_would_make_the_time_step_vanish_are_refused_naming_them(parameters, sections, match):
+    """Each of these once gave dt == 0 (or 3e-304) and NaN columns from simulate() without an error."""
+    with pytest.raises(ValueError, match=match):
+        ds.simulate(parameters, t_end=0.1, sections=sections)

@@ -127,8 +127,10 @@ def test_help_explains_the_commands(capsys):
 
 
 def test_every_command_group_is_on_the_parser(capsys):
-    # simulate, variables, fmu, cosim and map are wired into the parser directly, none looked up at run time
-    assert [c.__name__.rsplit(".", 1)[-1] for c in cli.COMMANDS] == ["simulate", "variables", "fmu", "cosim", "map"]
+    # simulate, variables, fmu, cosim, map and calibration (replay, calibrate) are wired into the parser
+    # directly, none looked up at run time
+    assert [c.__name__.rsplit(".", 1)[-1] for c in cli.COMMANDS] == ["simulate", "variables", "fmu", "cosim", "map",
+                                                                     "calibration"]
     with pytest.raises(SystemExit) as info:
         cli.main(["--help"])
     assert info.value.code == 0

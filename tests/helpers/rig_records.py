@@ -12,7 +12,7 @@ from pathlib import Path
 import drillstring as ds
 from drillstring.data.synthetic import Recording, rig_record
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "synthetic_rig"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "synthetic_rig"
 MU_S, MU_D = "side_friction.static_coefficient", "side_friction.dynamic_coefficient"
 DAMPING = "damping.viscous"
 SURFACE_DELAY = 0.2
