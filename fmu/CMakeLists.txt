@@ -43,18 +43,37 @@ if(NOT _fmi_dir OR NOT EXISTS "${_fmi_dir}/fmi2Functions.h" OR NOT EXISTS "${_fm
 endif()
 message(STATUS "FMI headers: ${_fmi_dir}")
 
-if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  message(FATAL_ERROR "The DrillString FMU is built for Linux only so far (${CMAKE_SYSTEM_NAME})")
-endif()
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+# The platform this build compiles for, by its FMI 3 name, and the binary folder of each FMI version.
+# FMI 2.0 names no ARM folder: FMPy and OpenModelica load binaries/linux64 on every 64-bit Linux, so a
+# native ARM build keeps linux64; a cross build for ARM, which goes into the same FMU as the x86-64 one,
+# uses FMI 3's aarch64-linux (drillstring.fmu.export moves it to linux64 in an FMU without x86-64 Linux).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(_ds_platform x86_64-linux)
   set(_fmi2_platform linux64)
-  set(_fmi3_platform x86_64-linux)
-elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
-  set(_fmi2_platform linux64)  # FMI 2.0 names no ARM platform; importers on ARM look here too
-  set(_fmi3_platform aarch64-linux)
+elseif(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  set(_ds_platform aarch64-linux)
+  if(CMAKE_CROSSCOMPILING)
+    set(_fmi2_platform aarch64-linux)
+  else()
+    set(_fmi2_platform linux64)
+  endif()
+elseif(CMAKE_SYSTEM_NAME STREQUAL "Windows" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND MINGW)
+  set(_ds_platform x86_64-windows)
+  set(_fmi2_platform win64)
 else()
-  message(FATAL_ERROR "No FMI platform name for processor ${CMAKE_SYSTEM_PROCESSOR}")
+  message(FATAL_ERROR "No FMU platform for ${CMAKE_SYSTEM_NAME} on ${CMAKE_SYSTEM_PROCESSOR} with "
+                      "${CMAKE_CXX_COMPILER_ID}: the binaries are built for x86-64 Linux, ARM Linux and (with "
+                      "mingw-w64) x86-64 Windows; elsewhere compile the source FMU (sources/)")
 endif()
+set(_fmi3_platform ${_ds_platform})
+if(_ds_platform STREQUAL "x86_64-windows")
+  set(_ds_binary_suffix ".dll")
+else()
+  set(_ds_binary_suffix ".so")
+endif()
+# Set by the cross builds below: compile the binaries only (no modelDescription, sources or zip).
+option(DRILLSTRING_FMU_BINARIES_ONLY "Build only the FMU binaries (the cross builds)" OFF)
+message(STATUS "FMU binaries for ${_ds_platform}")
 
 # Compile options of every FMU part: position independent (CMAKE_POSITION_INDEPENDENT_CODE), nothing
 # exported unless marked, include paths relative to fmu/src ("fmi/...", "models/...").
@@ -85,8 +104,10 @@ target_link_libraries(drillstring_fmu_models PUBLIC drillstring_fmi)
 drillstring_fmu_part(drillstring_fmu_models)
 
 # modelDescription.xml generator: links the same variable tables and model facts as the binaries.
-add_executable(drillstring_fmu_generator generator/generate_model_description.cpp)
-target_link_libraries(drillstring_fmu_generator PRIVATE drillstring_fmu_models)
+if(NOT DRILLSTRING_FMU_BINARIES_ONLY)
+  add_executable(drillstring_fmu_generator generator/generate_model_description.cpp)
+  target_link_libraries(drillstring_fmu_generator PRIVATE drillstring_fmu_models)
+endif()
 
 # The version-neutral FMI API (src/fmi/api.cpp) over one model, compiled once and linked into both of the
 # model's binaries; DS_FMU_MODEL_<MODEL> picks the model (src/models/selected_model.hpp).
@@ -97,8 +118,6 @@ function(drillstring_add_fmi_api MODEL)
   target_compile_definitions(${MODEL}_fmi_api PRIVATE DS_FMU_MODEL_${_model_upper})
   drillstring_fmu_part(${MODEL}_fmi_api)
 endfunction()
-
-set(DRILLSTRING_FMU_FILES "" CACHE INTERNAL "")
 
 # One FMU: <model>-fmi<version>.fmu with modelDescription.xml and binaries/<platform>/<model>.so, the
 # binary being the version's forwarders (src/fmi/fmi<version>.cpp) over the model's API objects.
@@ -111,11 +130,17 @@ function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM)
   set_target_properties(${_target} PROPERTIES
     OUTPUT_NAME ${MODEL}
     PREFIX ""
-    SUFFIX ".so"
+    SUFFIX "${_ds_binary_suffix}"
     LIBRARY_OUTPUT_DIRECTORY ${_stage}/binaries/${PLATFORM}
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  if(_ds_platform STREQUAL "x86_64-windows")
+    # Self-contained DLL: libstdc++, libgcc and winpthread linked in (-static), so it imports only
+    # Windows system DLLs; the FMI headers mark the fmi* functions __declspec(dllexport), which makes
+    # them the only exports.
+    target_compile_options(${_target} PRIVATE -Wall -Wextra)
+    target_link_options(${_target} PRIVATE -static -Wl,--no-undefined $<$<CONFIG:Release,MinSizeRel>:-s>)
+  elseif(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(${_target} PRIVATE -Wall -Wextra)
     # Self-contained: the C++ runtime is linked in, only fmi* symbols are exported, nothing undefined
     # beyond libc/libm.
@@ -127,33 +152,201 @@ function(drillstring_add_fmu MODEL FMI_VERSION PLATFORM)
       $<$<CONFIG:Release,MinSizeRel>:-s>)  # no symbol table: smaller, and nothing to see but fmi*
     set_property(TARGET ${_target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/exports.map)
   endif()
+  set(${MODEL}_fmi${FMI_VERSION}_binary ${_stage}/binaries/${PLATFORM}/${MODEL}${_ds_binary_suffix} PARENT_SCOPE)
+  if(DRILLSTRING_FMU_BINARIES_ONLY)
+    return()
+  endif()
 
+  # The source FMU's files of this binary (paths below sources/): the FMI 2 <SourceFiles> and FMI 3
+  # buildDescription.xml list them.
+  set(_files ${_ds_common_source_files} ${MODEL}_fmi_api.cpp fmi/fmi${FMI_VERSION}.cpp)
+  list(JOIN _files "," _files)
   add_custom_command(
     OUTPUT ${_stage}/modelDescription.xml
     COMMAND drillstring_fmu_generator --fmi-version ${FMI_VERSION} --model ${MODEL}
-            --version ${PROJECT_VERSION} --output ${_stage}/modelDescription.xml
+            --version ${PROJECT_VERSION} --output ${_stage}/modelDescription.xml --source-files ${_files}
     DEPENDS drillstring_fmu_generator
     COMMENT "Generating ${MODEL}-fmi${FMI_VERSION}/modelDescription.xml from the variable table"
     VERBATIM)
-  set(_fmu ${CMAKE_CURRENT_BINARY_DIR}/${MODEL}-fmi${FMI_VERSION}.fmu)
-  add_custom_command(
-    OUTPUT ${_fmu}
-    COMMAND ${CMAKE_COMMAND} -E rm -f ${_fmu}
-    COMMAND ${CMAKE_COMMAND} -E tar cf ${_fmu} --format=zip "--mtime=2024-01-01 00:00:00 UTC"
-            modelDescription.xml binaries/${PLATFORM}/${MODEL}.so
-    WORKING_DIRECTORY ${_stage}
-    DEPENDS ${_stage}/modelDescription.xml ${_target}
-    COMMENT "Zipping ${MODEL}-fmi${FMI_VERSION}.fmu"
-    VERBATIM)
-  set(DRILLSTRING_FMU_FILES ${DRILLSTRING_FMU_FILES} ${_fmu} CACHE INTERNAL "")
+  set(${MODEL}_fmi${FMI_VERSION}_source_files ${_files} PARENT_SCOPE)
 endfunction()
 
-# The string (src/models/drillstring), the top-drive controllers (src/models/topdrive_controller) and the
-# WOB law of seed 002 (src/models/wob_controller), each over the same FMI layer.
-foreach(_model DrillString TopDriveController WobController)
+# The models, each over the same FMI layer: the string (src/models/drillstring), the top-drive controllers
+# (src/models/topdrive_controller) and the WOB law of seed 002 (src/models/wob_controller).
+set(DRILLSTRING_FMU_MODELS DrillString TopDriveController WobController)
+
+# --- the source FMU part ---------------------------------------------------------------------------------
+# The files every binary is compiled from, by their path below sources/: the core's (cpp/src -> core/),
+# the FMI layer's and the models' (fmu/src/X -> X); then the headers they include, Eigen's among them.
+set(_ds_common_source_files "")
+set(_ds_source_pairs "")
+get_target_property(_core_sources drillstring_core SOURCES)
+get_target_property(_core_dir drillstring_core SOURCE_DIR)
+foreach(_src ${_core_sources})
+  get_filename_component(_name ${_src} NAME)
+  list(APPEND _ds_common_source_files core/${_name})
+  list(APPEND _ds_source_pairs --file ${_core_dir}/${_src}=core/${_name})
+endforeach()
+foreach(_lib drillstring_fmi drillstring_fmu_models)
+  get_target_property(_srcs ${_lib} SOURCES)
+  foreach(_src ${_srcs})
+    string(REGEX REPLACE "^src/" "" _rel ${_src})
+    list(APPEND _ds_common_source_files ${_rel})
+    list(APPEND _ds_source_pairs --file ${CMAKE_CURRENT_SOURCE_DIR}/${_src}=${_rel})
+  endforeach()
+endforeach()
+file(GLOB _ds_headers RELATIVE ${_core_dir}/include CONFIGURE_DEPENDS ${_core_dir}/include/drillstring/*.hpp)
+foreach(_h ${_ds_headers})
+  list(APPEND _ds_source_pairs --file ${_core_dir}/include/${_h}=${_h})
+endforeach()
+file(GLOB _ds_headers RELATIVE ${_core_dir}/src CONFIGURE_DEPENDS ${_core_dir}/src/*.hpp)
+foreach(_h ${_ds_headers})
+  list(APPEND _ds_source_pairs --file ${_core_dir}/src/${_h}=core/${_h})
+endforeach()
+file(GLOB_RECURSE _ds_headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/src CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp)
+foreach(_h ${_ds_headers} fmi/api.cpp fmi/fmi2.cpp fmi/fmi3.cpp)
+  list(APPEND _ds_source_pairs --file ${CMAKE_CURRENT_SOURCE_DIR}/src/${_h}=${_h})
+endforeach()
+
+if(NOT DRILLSTRING_FMU_BINARIES_ONLY)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  get_target_property(_ds_eigen_dir Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  list(GET _ds_eigen_dir 0 _ds_eigen_dir)
+  set(_ds_sources_dir ${CMAKE_CURRENT_BINARY_DIR}/sources)
+  set(_ds_sources_deps "")
+  foreach(_arg ${_ds_source_pairs})
+    if(_arg MATCHES "^(/.*)=")
+      list(APPEND _ds_sources_deps ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  add_custom_command(
+    OUTPUT ${_ds_sources_dir}/.complete
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/packaging/assemble_fmu.py sources
+            --out ${_ds_sources_dir} --cxx ${CMAKE_CXX_COMPILER} --core-dir ${_core_dir}
+            --fmu-src ${CMAKE_CURRENT_SOURCE_DIR}/src --eigen ${_ds_eigen_dir} --fmi-headers ${_fmi_dir}
+            ${_ds_source_pairs}
+    DEPENDS ${_ds_sources_deps} ${CMAKE_CURRENT_SOURCE_DIR}/packaging/assemble_fmu.py
+    COMMENT "Laying out the source FMU part (sources/)"
+    VERBATIM)
+endif()
+
+# --- the binaries of this platform ---------------------------------------------------------------------
+foreach(_model ${DRILLSTRING_FMU_MODELS})
   drillstring_add_fmi_api(${_model})
   drillstring_add_fmu(${_model} 2 ${_fmi2_platform})
   drillstring_add_fmu(${_model} 3 ${_fmi3_platform})
+endforeach()
+add_custom_target(drillstring_fmu_binaries)
+foreach(_model ${DRILLSTRING_FMU_MODELS})
+  add_dependencies(drillstring_fmu_binaries ${_model}_fmi2 ${_model}_fmi3)
+endforeach()
+if(DRILLSTRING_FMU_BINARIES_ONLY)
+  return()
+endif()
+
+# --- cross builds: the other platforms' binaries -----------------------------------------------------------
+# DRILLSTRING_FMU_PLATFORMS (or the environment variable of that name, for `pip install .`): "auto" builds
+# every platform whose cross compiler is installed, "none" only this machine's, or a list such as
+# "x86_64-windows;aarch64-linux", each of which must then be buildable. Each is a build of this project
+# with a toolchain file of cmake/toolchains/ and DRILLSTRING_FMU_BINARIES_ONLY; nothing is downloaded.
+set(_ds_platforms_default auto)
+if(DEFINED ENV{DRILLSTRING_FMU_PLATFORMS})
+  set(_ds_platforms_default "$ENV{DRILLSTRING_FMU_PLATFORMS}")
+endif()
+set(DRILLSTRING_FMU_PLATFORMS "${_ds_platforms_default}" CACHE STRING
+    "FMU platforms to cross-compile besides this one: auto, none, or a list of x86_64-windows;aarch64-linux")
+set(_ds_cross_known x86_64-windows aarch64-linux)
+set(_ds_cross_toolchain_x86_64-windows x86_64-windows-mingw.cmake)
+set(_ds_cross_compiler_x86_64-windows x86_64-w64-mingw32-g++-posix x86_64-w64-mingw32-g++)
+set(_ds_cross_package_x86_64-windows g++-mingw-w64-x86-64)
+set(_ds_cross_toolchain_aarch64-linux aarch64-linux-gnu.cmake)
+set(_ds_cross_compiler_aarch64-linux aarch64-linux-gnu-g++)
+set(_ds_cross_package_aarch64-linux g++-aarch64-linux-gnu)
+string(REPLACE "," ";" _ds_requested "${DRILLSTRING_FMU_PLATFORMS}")
+set(_ds_cross "")
+foreach(_p ${_ds_cross_known})
+  if(_p STREQUAL _ds_platform)
+    continue()
+  endif()
+  find_program(_ds_cross_cxx_${_p} NAMES ${_ds_cross_compiler_${_p}})
+  if("${_p}" IN_LIST _ds_requested)
+    if(NOT _ds_cross_cxx_${_p})
+      message(FATAL_ERROR "DRILLSTRING_FMU_PLATFORMS asks for ${_p}, but its cross compiler "
+                          "(${_ds_cross_compiler_${_p}}) is not installed: apt-get install ${_ds_cross_package_${_p}}")
+    endif()
+    list(APPEND _ds_cross ${_p})
+  elseif("auto" IN_LIST _ds_requested AND _ds_cross_cxx_${_p})
+    list(APPEND _ds_cross ${_p})
+  endif()
+endforeach()
+foreach(_p ${_ds_requested})
+  if(NOT _p MATCHES "^(auto|none)$" AND NOT "${_p}" IN_LIST _ds_cross_known AND NOT _p STREQUAL _ds_platform)
+    message(FATAL_ERROR "DRILLSTRING_FMU_PLATFORMS: unknown platform '${_p}' (known: auto, none, ${_ds_cross_known})")
+  endif()
+endforeach()
+message(STATUS "FMU cross builds: ${_ds_cross}")
+
+include(ExternalProject)
+foreach(_p ${_ds_cross})
+  set(_dir ${CMAKE_CURRENT_BINARY_DIR}/cross/${_p})
+  set(_byproducts "")
+  foreach(_model ${DRILLSTRING_FMU_MODELS})
+    if(_p STREQUAL "x86_64-windows")
+      set(_folder2 win64)
+      set(_ext .dll)
+    else()
+      set(_folder2 ${_p})
+      set(_ext .so)
+    endif()
+    set(${_model}_fmi2_binaries_${_p} ${_folder2}=${_dir}/fmu/${_model}-fmi2/binaries/${_folder2}/${_model}${_ext})
+    set(${_model}_fmi3_binaries_${_p} ${_p}=${_dir}/fmu/${_model}-fmi3/binaries/${_p}/${_model}${_ext})
+    list(APPEND _byproducts ${_dir}/fmu/${_model}-fmi2/binaries/${_folder2}/${_model}${_ext}
+                            ${_dir}/fmu/${_model}-fmi3/binaries/${_p}/${_model}${_ext})
+  endforeach()
+  ExternalProject_Add(drillstring_fmu_cross_${_p}
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${_dir}
+    CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/toolchains/${_ds_cross_toolchain_${_p}}
+               -DCMAKE_BUILD_TYPE=Release -DDRILLSTRING_BUILD_PYTHON=OFF -DDRILLSTRING_BUILD_TESTS=OFF
+               -DDRILLSTRING_BUILD_BENCHMARKS=OFF -DDRILLSTRING_FMU_BINARIES_ONLY=ON
+               -DDRILLSTRING_FMI_HEADERS_DIR=${_fmi_dir} -DDRILLSTRING_EIGEN_INCLUDE_DIR=${_ds_eigen_dir}
+    BUILD_COMMAND ${CMAKE_COMMAND} --build ${_dir} --target drillstring_fmu_binaries
+    INSTALL_DIR ${_dir}/unused
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    BUILD_BYPRODUCTS ${_byproducts}
+    EXCLUDE_FROM_ALL ON)
+endforeach()
+
+# --- the FMU files ------------------------------------------------------------------------------------
+# <Model>-fmi<version>.fmu: modelDescription.xml, this platform's binary and the cross builds', the
+# sources and documentation/index.html (fmu/packaging/assemble_fmu.py).
+set(DRILLSTRING_FMU_FILES "")
+foreach(_model ${DRILLSTRING_FMU_MODELS})
+  foreach(_v 2 3)
+    set(_stage ${CMAKE_CURRENT_BINARY_DIR}/${_model}-fmi${_v})
+    set(_fmu ${CMAKE_CURRENT_BINARY_DIR}/${_model}-fmi${_v}.fmu)
+    set(_binary_args --binary ${_fmi${_v}_platform}=${${_model}_fmi${_v}_binary})
+    set(_deps ${_model}_fmi${_v} ${${_model}_fmi${_v}_binary})
+    foreach(_p ${_ds_cross})
+      set(_pair ${${_model}_fmi${_v}_binaries_${_p}})
+      string(REGEX REPLACE "^[^=]*=" "" _file ${_pair})
+      list(APPEND _binary_args --binary ${_pair})
+      list(APPEND _deps drillstring_fmu_cross_${_p} ${_file})
+    endforeach()
+    add_custom_command(
+      OUTPUT ${_fmu}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/packaging/assemble_fmu.py fmu
+              --model ${_model} --fmi-version ${_v} --model-description ${_stage}/modelDescription.xml
+              --sources ${_ds_sources_dir} --source-files ${${_model}_fmi${_v}_source_files}
+              ${_binary_args} --output ${_fmu}
+      DEPENDS ${_stage}/modelDescription.xml ${_ds_sources_dir}/.complete ${_deps}
+              ${CMAKE_CURRENT_SOURCE_DIR}/packaging/assemble_fmu.py
+      COMMENT "Zipping ${_model}-fmi${_v}.fmu (${_ds_platform} ${_ds_cross} sources)"
+      VERBATIM)
+    list(APPEND DRILLSTRING_FMU_FILES ${_fmu})
+  endforeach()
 endforeach()
 
 add_custom_target(drillstring_fmus ALL DEPENDS ${DRILLSTRING_FMU_FILES})

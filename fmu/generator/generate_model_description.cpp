@@ -4,7 +4,10 @@
 // description is never kept by hand:
 //
 //   generate_model_description --fmi-version 2|3 --model DrillString|TopDriveController|WobController
-//                              --version X.Y.Z --output FILE
+//                              --version X.Y.Z --output FILE [--source-files a.cpp,b.cpp,...]
+//
+// --source-files lists the source FMU's files (paths relative to sources/, the same list as FMI 3's
+// buildDescription.xml); FMI 2 writes them as <SourceFiles> of <CoSimulation>.
 //
 // Units are parsed from the table's unit strings ("N.m.s/rad", "kg/m3", ...) into SI base-unit
 // exponents; a unit it cannot parse fails the build.
@@ -352,7 +355,22 @@ std::string default_experiment() {
            attr("stopTime", num(fmu::kDefaultStopTime)) + attr("stepSize", num(fmu::kDefaultStepSize)) + "/>\n";
 }
 
-std::string model_description(int fmi, const std::string& model, const std::string& version) {
+// FMI 2's <SourceFiles> (children of <CoSimulation>), from a comma-separated list; empty: none.
+std::string fmi2_source_files(const std::string& list) {
+    std::string out;
+    std::size_t start = 0;
+    while (start < list.size()) {
+        std::size_t comma = list.find(',', start);
+        if (comma == std::string::npos) comma = list.size();
+        const std::string name = list.substr(start, comma - start);
+        if (!name.empty()) out += "      <File" + attr("name", name) + "/>\n";
+        start = comma + 1;
+    }
+    return out.empty() ? out : "    <SourceFiles>\n" + out + "    </SourceFiles>\n";
+}
+
+std::string model_description(int fmi, const std::string& model, const std::string& version,
+                              const std::string& source_files) {
     std::vector<Row> vars;
     std::string token;
     const char* description = fmu::kModelDescription;
@@ -387,7 +405,10 @@ std::string model_description(int fmi, const std::string& model, const std::stri
            << attr("maxOutputDerivativeOrder", "0") << attr("canRunAsynchronuously", "false")
            << attr("canBeInstantiatedOnlyOncePerProcess", "false")
            << attr("canNotUseMemoryManagementFunctions", "true") << attr("canGetAndSetFMUstate", "true")
-           << attr("canSerializeFMUstate", "true") << attr("providesDirectionalDerivative", "false") << "/>\n";
+           << attr("canSerializeFMUstate", "true") << attr("providesDirectionalDerivative", "false");
+        const std::string sources = fmi2_source_files(source_files);
+        if (sources.empty()) os << "/>\n";
+        else os << ">\n" << sources << "  </CoSimulation>\n";
     } else {
         os << "  <CoSimulation" << attr("modelIdentifier", model) << attr("needsExecutionTool", "false")
            << attr("canBeInstantiatedOnlyOncePerProcess", "false") << attr("canGetAndSetFMUState", "true")
@@ -429,7 +450,7 @@ std::string model_description(int fmi, const std::string& model, const std::stri
 
 int usage() {
     std::cerr << "usage: generate_model_description --fmi-version 2|3 --model "
-                 "DrillString|TopDriveController|WobController --version X.Y.Z --output FILE\n";
+                 "DrillString|TopDriveController|WobController --version X.Y.Z --output FILE [--source-files a.cpp,b.cpp,...]\n";
     return 2;
 }
 
@@ -437,7 +458,7 @@ int usage() {
 
 int main(int argc, char** argv) {
     int fmi = 0;
-    std::string model, version = "0", output;
+    std::string model, version = "0", output, source_files;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (i + 1 >= argc) return usage();
@@ -446,6 +467,7 @@ int main(int argc, char** argv) {
         else if (a == "--model") model = v;
         else if (a == "--version") version = v;
         else if (a == "--output") output = v;
+        else if (a == "--source-files") source_files = v;
         else return usage();
     }
     if ((fmi != 2 && fmi != 3) || output.empty()) return usage();
@@ -461,7 +483,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        const std::string xml = model_description(fmi, model, version);
+        const std::string xml = model_description(fmi, model, version, source_files);
         std::ofstream f(output, std::ios::binary);
         f << xml;
         if (!f) throw std::runtime_error("cannot write " + output);

@@ -1,5 +1,7 @@
 #include "fmi/importer_strings.hpp"
 
+#include <cctype>
+
 namespace drillstring::fmu {
 
 namespace {
@@ -33,8 +35,24 @@ std::string file_uri_to_path(const char* uri) {
             path += rest[i];
         }
     }
+#ifdef _WIN32
+    // file:///C:/dir/ names the Windows path C:/dir/ (the URI's path keeps a slash before the drive).
+    if (path.size() >= 3 && path[0] == '/' && std::isalpha(static_cast<unsigned char>(path[1])) && path[2] == ':')
+        path.erase(0, 1);
+#endif
     if (path.back() != '/') path += '/';
     return path;
+}
+
+bool is_absolute_path(const std::string& path) {
+    if (!path.empty() && path[0] == '/') return true;
+#ifdef _WIN32
+    if (path.size() >= 2 && path[0] == '\\' && path[1] == '\\') return true;
+    if (path.size() >= 3 && std::isalpha(static_cast<unsigned char>(path[0])) && path[1] == ':' &&
+        (path[2] == '\\' || path[2] == '/'))
+        return true;
+#endif
+    return false;
 }
 
 std::string directory_path(const char* path) {

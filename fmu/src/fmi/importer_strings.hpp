@@ -12,4 +12,8 @@ std::string directory_path(const char* path);
 // printf-style loggers (FMI 2) would interpret '%' in our messages.
 std::string escape_percent(const std::string& s);
 
+// Whether a file path is absolute on the platform the binary runs on: "/..." everywhere, and on Windows
+// also a drive ("C:\\...", "C:/...") or a UNC path ("\\\\server\\...").
+bool is_absolute_path(const std::string& path);
+
 }  // namespace drillstring::fmu

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "fmi/importer_strings.hpp"
 #include "models/drillstring/case_file.hpp"
 #include "drillstring/bytes.hpp"
 #include "drillstring/errors.hpp"
@@ -148,7 +149,7 @@ std::string Instance::resolve_case_file() const {
     if (path.rfind("file:", 0) == 0) {
         throw FmuError("case.file: give a path, not a URI ('" + path + "')");
     }
-    if (!path.empty() && path[0] == '/') return path;
+    if (is_absolute_path(path)) return path;
     if (resource_dir_.empty())
         throw FmuError("case.file: the relative path '" + path +
                        "' needs the FMU's resources location, which the importer did not give (NULL); use an "
