@@ -142,7 +142,11 @@ def documentation(model_description: Path, fmi: int, folders: List[str]) -> str:
              "<th>range</th><th>value reference</th><th>meaning</th></tr>"]
     for r in variables:
         lo, hi = r.get("min"), r.get("max")
-        rng = f"[{lo or '-inf'}, {hi or 'inf'}]" if (lo or hi) else ""
+        # The generator writes an exclusive lower bound 0 as the smallest normal double.
+        opening = "(" if lo == "2.2250738585072014e-308" else "["
+        if opening == "(":
+            lo = "0"
+        rng = f"{opening}{lo or '-inf'}, {hi or 'inf'}]" if (lo or hi) else ""
         table.append("<tr>" + "".join(f"<td>{e(x)}</td>" for x in (
             r.get("name", ""), r.get("causality", ""), r.get("type", ""), r.get("unit", ""), r.get("start", ""),
             rng, r.get("valueReference", ""), r.get("description", ""))) + "</tr>")

@@ -112,13 +112,18 @@ def _contents(source: Path) -> Tuple[Dict[str, bytes], Dict[str, str]]:
     return files, binaries
 
 
-def shipped_platforms(fmi_version: int = 2, model: str = "DrillString") -> List[str]:
-    """The platforms the packaged FMU holds (of :data:`PLATFORMS`), "sources" included when present."""
-    files, binaries = _contents(packaged_fmu(fmi_version, model))
+def platforms_in(fmu_path: Union[str, os.PathLike]) -> List[str]:
+    """The platforms an FMU file holds (of :data:`PLATFORMS`), "sources" included when present."""
+    files, binaries = _contents(Path(fmu_path))
     found = set(binaries.values())
     if any(name.startswith("sources/") for name in files):
         found.add("sources")
     return [p for p in PLATFORMS if p in found]
+
+
+def shipped_platforms(fmi_version: int = 2, model: str = "DrillString") -> List[str]:
+    """The platforms the packaged FMU holds: what :func:`export` can write by default."""
+    return platforms_in(packaged_fmu(fmi_version, model))
 
 
 def normalise_platforms(names: Union[str, Iterable[str]]) -> List[str]:
@@ -250,4 +255,4 @@ def model_description(fmi_version: int = 2, model: str = "DrillString") -> str:
 
 
 __all__ = ["FMI_VERSIONS", "MODELS", "PLATFORMS", "PLATFORM_ALIASES", "available", "export", "model_description",
-           "normalise_platforms", "packaged_fmu", "shipped_platforms", "wob_start_values"]
+           "normalise_platforms", "packaged_fmu", "platforms_in", "shipped_platforms", "wob_start_values"]

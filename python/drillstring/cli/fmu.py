@@ -1,6 +1,7 @@
 """``drillstring fmu ...``: the FMU commands.
 
-    drillstring fmu export --fmi-version {2,3} --output PATH [--model DrillString|TopDriveController|WobController]
+    drillstring fmu export --fmi-version {2,3} --output PATH [--model MODEL] [--platforms LIST]
+    drillstring fmu compat --out DIR
 """
 
 from __future__ import annotations
@@ -11,9 +12,11 @@ from pathlib import Path
 from .. import fmu
 
 EXPORT_DESCRIPTION = """\
-Write the DrillString FMU (FMI Co-Simulation, self-contained Linux x86-64 binary) to PATH, for use in
-fmpy, the Open Simulation Platform (libcosim) or any FMI importer. Its variables are the names of
-`drillstring variables`; FMI 2 and FMI 3 share them. Example:
+Write the DrillString FMU (FMI Co-Simulation) to PATH, for use in fmpy, the Open Simulation Platform
+(libcosim) or any FMI importer. It holds self-contained binaries for every platform this installation
+was built with (x86-64 Linux; x86-64 Windows and ARM Linux when their cross compilers were installed at
+`pip install` time) and the C++ sources for any other; --platforms x86_64-linux writes a host-only FMU.
+Its variables are the names of `drillstring variables`; FMI 2 and FMI 3 share them. Example:
 
     drillstring fmu export --fmi-version 2 --output DrillString.fmu
     python -c "import fmpy; print(fmpy.simulate_fmu('DrillString.fmu', stop_time=10.0,
@@ -39,7 +42,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     e.add_argument("--output", "-o", type=Path, required=True, metavar="PATH",
                    help="file to write (e.g. DrillString.fmu), or an existing directory")
     e.add_argument("--model", choices=fmu.MODELS, default="DrillString", help="model to export (default: DrillString)")
+    e.add_argument("--platforms", metavar="LIST", default=None,
+                   help="comma-separated platforms to put in: " + ", ".join(fmu.PLATFORMS) +
+                        " (also linux64, win64); default: every one this installation has")
     e.set_defaults(func=run_export)
+    c = actions.add_parser("compat", help="write the compatibility information of every FMU to a folder",
+                           description="Writes, for every model and FMI version, a folder in the layout of the "
+                                       "FMI cross-check: <fmi version>/cs/<platform>/drillstring/<version>/<Model>/ "
+                                       "with <Model>.fmu, <Model>_ref.csv (a damped start-up, at most 10 "
+                                       "variables), <Model>_in.csv (models with inputs), <Model>_ref.opt and "
+                                       "ReadMe.md (docs/fmu.md).")
+    c.add_argument("--out", type=Path, required=True, metavar="DIR", help="folder to write (created)")
+    c.set_defaults(func=run_compat)
 
     def _help(args: argparse.Namespace, parser: argparse.ArgumentParser = p) -> int:
         parser.print_help()
@@ -49,7 +63,16 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_export(args: argparse.Namespace) -> int:
-    path = fmu.export(args.output, fmi_version=args.fmi_version, model=args.model)
+    path = fmu.export(args.output, fmi_version=args.fmi_version, model=args.model, platforms=args.platforms)
     size = path.stat().st_size
-    print(f"wrote {path} ({args.model}, FMI {args.fmi_version}.0 Co-Simulation, {size / 1e6:.1f} MB)")
+    inside = ", ".join(fmu.platforms_in(path))
+    print(f"wrote {path} ({args.model}, FMI {args.fmi_version}.0 Co-Simulation, {size / 1e6:.1f} MB; {inside})")
+    return 0
+
+
+def run_compat(args: argparse.Namespace) -> int:
+    from .. import fmu_compat
+
+    for folder in fmu_compat.write_compatibility_information(args.out):
+        print(f"wrote {folder}")
     return 0

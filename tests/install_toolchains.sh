@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs what the FMU platform tests (tests/test_fmu_platforms*.py) and the cross builds of the FMU
+# binaries need, from Debian's packages, when it is missing and this runs as root (CI, a fresh machine);
+# otherwise says what is missing and leaves the machine alone (the tests then skip, or fail under CI).
+#   g++-mingw-w64-x86-64       x86-64 Windows DLLs (cmake/toolchains/x86_64-windows-mingw.cmake)
+#   g++-aarch64-linux-gnu      ARM Linux binaries (cmake/toolchains/aarch64-linux-gnu.cmake), with the
+#                              aarch64 libc that qemu-aarch64 -L /usr/aarch64-linux-gnu runs them on
+#   wine64, wine               runs the Windows DLL headless (our C master; fmpy's remoting server)
+#   qemu-user                  runs the ARM binaries (qemu-aarch64)
+set -euo pipefail
+need=()
+command -v x86_64-w64-mingw32-g++-posix >/dev/null 2>&1 || command -v x86_64-w64-mingw32-g++ >/dev/null 2>&1 \
+  || need+=(g++-mingw-w64-x86-64)
+command -v aarch64-linux-gnu-g++ >/dev/null 2>&1 || need+=(g++-aarch64-linux-gnu)
+[ -e /usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1 ] || need+=(libc6-dev-arm64-cross)
+command -v wine >/dev/null 2>&1 && [ -x /usr/lib/wine/wine64 ] || need+=(wine64 wine)
+command -v qemu-aarch64 >/dev/null 2>&1 || need+=(qemu-user)
+if [ ${#need[@]} -eq 0 ]; then
+  exit 0
+fi
+if [ "$(id -u)" != 0 ] || ! command -v apt-get >/dev/null 2>&1; then
+  echo "install_toolchains.sh: missing ${need[*]} (apt-get install them as root); the FMU platform tests will skip" >&2
+  exit 0
+fi
+echo "install_toolchains.sh: installing ${need[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q >/dev/null
+apt-get install -y -q --no-install-recommends "${need[@]}" >/dev/null

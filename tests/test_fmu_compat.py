@@ -1,0 +1,46 @@
+"""`drillstring fmu compat --out DIR`: the compatibility information of every FMU in the FMI cross-check
+layout, checked with fmpy.cross_check's own rules (validate_test_fmu: file sizes, modelDescription, the
+_ref.opt and the CSVs) and its result check (a fresh fmpy run with the _in.csv lies in the band around
+_ref.csv)."""
+
+from __future__ import annotations
+
+import pytest
+
+fmpy = pytest.importorskip("fmpy")
+from fmpy.cross_check import validate_result  # noqa: E402
+from fmpy.cross_check.validate_vendor_repo import read_csv, validate_test_fmu  # noqa: E402
+from fmpy.util import read_ref_opt_file  # noqa: E402
+
+import drillstring.fmu as dfmu  # noqa: E402
+from drillstring import __version__, fmu_compat  # noqa: E402
+from drillstring.cli import main  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def compat(tmp_path_factory):
+    out = tmp_path_factory.mktemp("compat")
+    assert main(["fmu", "compat", "--out", str(out)]) == 0
+    return out
+
+
+@pytest.mark.parametrize("model", dfmu.MODELS)
+@pytest.mark.parametrize("version", dfmu.FMI_VERSIONS)
+def test_compat_folder_passes_the_cross_check_rules_and_reproduces(compat, model, version):
+    platform = "linux64" if version == 2 else "x86_64-linux"
+    folder = compat / f"{version}.0" / "cs" / platform / "drillstring" / __version__ / model
+    files = sorted(p.name for p in folder.iterdir())
+    md = fmpy.read_model_description(str(folder / f"{model}.fmu"))
+    has_inputs = any(v.causality == "input" for v in md.modelVariables)
+    expected = [f"{model}.fmu", f"{model}_ref.csv", f"{model}_ref.opt", "ReadMe.md"]
+    assert files == sorted(expected + ([f"{model}_in.csv"] if has_inputs else []))
+    assert validate_test_fmu(str(folder)) == []
+    reference = read_csv(folder / f"{model}_ref.csv")
+    assert 1 <= len(reference.dtype.names) - 1 <= fmu_compat.MAX_OUTPUTS
+    opt = read_ref_opt_file(folder / f"{model}_ref.opt")
+    signal = read_csv(folder / f"{model}_in.csv") if has_inputs else None
+    result = fmpy.simulate_fmu(str(folder / f"{model}.fmu"), stop_time=opt["StopTime"], step_size=opt["StepSize"],
+                               output_interval=opt["StepSize"], input=signal, output=list(reference.dtype.names[1:]))
+    assert not validate_result(result, reference, opt["StartTime"], opt["StopTime"])
+    moving = [n for n in reference.dtype.names[1:] if reference[n].max() > reference[n].min()]
+    assert moving  # the reference run does something

@@ -1,0 +1,129 @@
+"""The FMUs' Windows and ARM binaries run: the x86-64 Windows DLL under Wine and the ARM Linux binary
+under qemu-aarch64, each loaded by our own C master (tests/fmu_platform_master.c, cross-compiled for that
+platform) through the FMI 2 and FMI 3 APIs. Their results equal the x86-64 Linux binary's to 1e-12
+relative (the code is the same, compiled without fused multiply-adds; in practice the bits are equal) on
+the seed-002 stick-slip case and an axial case; the serialized states have the same layout and bytes (but
+for round-off in a double or two) on every platform and restore across platforms; fmpy's own remoting
+runs the Windows DLL too."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+fmpy = pytest.importorskip("fmpy")
+
+import drillstring.fmu as dfmu  # noqa: E402
+from fmu_platform_support import Unpacked, build_master, max_relative_difference, require, run, wine_environment  # noqa: E402
+from physics_support import SALDIVAR_MONDIE  # noqa: E402
+
+CROSS = ("x86_64-windows", "aarch64-linux")
+RELATIVE_TOLERANCE = 1e-12
+
+# Seed 002 (Saldivar & Mondié): full stick-slip at W = 97,347 N and 10 rad/s, 5 m cells.
+SEED_002 = ({**SALDIVAR_MONDIE, "solver.cell_length": 5.0, "topdrive.speed_command": 10.0,
+             "bit.weight_on_bit": 97347.0},
+            ["topdrive.speed", "topdrive.torque", "bit.speed", "bit.torque", "string.twist", "string.energy"])
+# The axial model on: a hanging string, turning, lowered by the hoist.
+AXIAL = ({"axial.enabled": 1, "topdrive.mode": 1, "mud.density": 1300.0, "topdrive.speed_command": 6.0,
+          "hoist.velocity": 0.05},
+         ["bit.speed", "topdrive.torque", "string.twist", "hook.load", "bit.depth", "axial.energy"])
+CASES = {"seed-002": SEED_002, "axial": AXIAL}
+
+
+@pytest.fixture(scope="module")
+def masters(tmp_path_factory):
+    d = tmp_path_factory.mktemp("masters")
+    return {p: build_master(p, d) for p in ("x86_64-linux", *CROSS)}
+
+
+@pytest.fixture(scope="module")
+def wine_env(tmp_path_factory):
+    require("wine")
+    return wine_environment(tmp_path_factory.mktemp("wineprefix"))
+
+
+@pytest.fixture(scope="module")
+def fmus(tmp_path_factory):
+    return {(m, v): Unpacked(dfmu.packaged_fmu(v, m), tmp_path_factory.mktemp(f"{m}{v}"))
+            for m in dfmu.MODELS for v in dfmu.FMI_VERSIONS}
+
+
+def run_on(platform, masters, wine_env, fmu, *args, **kwargs):
+    env = wine_env if platform == "x86_64-windows" else None
+    return run(masters[platform], platform, fmu, *args, env=env, **kwargs)
+
+
+@pytest.mark.parametrize("platform", CROSS)
+@pytest.mark.parametrize("version", dfmu.FMI_VERSIONS)
+@pytest.mark.parametrize("case", CASES)
+def test_cross_binary_gives_the_linux_results(case, version, platform, masters, wine_env, fmus):
+    values, outputs = CASES[case]
+    fmu = fmus["DrillString", version]
+    linux = run_on("x86_64-linux", masters, wine_env, fmu, 0.01, 1000, values, outputs)
+    other = run_on(platform, masters, wine_env, fmu, 0.01, 1000, values, outputs)
+    assert linux.shape == (1000, 1 + len(outputs))
+    assert np.ptp(linux[:, 1:], axis=0).min() > 0  # every output moves: the comparison means something
+    assert max_relative_difference(other, linux) <= RELATIVE_TOLERANCE
+
+
+@pytest.mark.parametrize("platform", CROSS)
+@pytest.mark.parametrize("version", dfmu.FMI_VERSIONS)
+def test_state_bytes_are_the_same_everywhere_and_restore_across_platforms(version, platform, masters, wine_env,
+                                                                          fmus, tmp_path):
+    values, outputs = SEED_002
+    fmu = fmus["DrillString", version]
+    straight = run_on("x86_64-linux", masters, wine_env, fmu, 0.01, 600, values, outputs)
+    saved = {}
+    for p in ("x86_64-linux", platform):
+        saved[p] = tmp_path / f"{p}.state"
+        run_on(p, masters, wine_env, fmu, 0.01, 300, values, outputs, save=saved[p])
+    # Same layout and, but for the last bits of a double or two, the same bytes: glibc's exp takes an FMA
+    # variant on x86-64 CPUs that have FMA, so the bit law's friction can differ by 1 ulp from the ARM
+    # binary's (here: one double of the look-ahead step); Wine's msvcrt gives the x86-64 bits.
+    a, b = saved[platform].read_bytes(), saved["x86_64-linux"].read_bytes()
+    assert len(a) == len(b) and a[:64] == b[:64]
+    assert sum(x != y for x, y in zip(a, b)) <= len(a) // 100
+    # Restored in the other platform's binary, each continues as the straight run did.
+    for writer, reader in (("x86_64-linux", platform), (platform, "x86_64-linux")):
+        rest = run_on(reader, masters, wine_env, fmu, 0.01, 300, values, outputs, load=saved[writer], start=3.0)
+        assert max_relative_difference(rest, straight[300:]) <= RELATIVE_TOLERANCE, (writer, reader)
+
+
+@pytest.mark.parametrize("platform", CROSS)
+@pytest.mark.parametrize("model", [m for m in dfmu.MODELS if m != "DrillString"])
+def test_every_other_model_runs_on_every_platform(model, platform, masters, wine_env, fmus):
+    for version in dfmu.FMI_VERSIONS:
+        fmu = fmus[model, version]
+        inputs = {v.name: 1.0 + 0.5 * i for i, v in enumerate(fmu.md.modelVariables)
+                  if v.causality == "input" and v.type in ("Real", "Float64")}
+        linux = run_on("x86_64-linux", masters, wine_env, fmu, 0.01, 200, inputs, fmu.outputs)
+        other = run_on(platform, masters, wine_env, fmu, 0.01, 200, inputs, fmu.outputs)
+        assert max_relative_difference(other, linux) <= RELATIVE_TOLERANCE
+
+
+def test_fmpy_remoting_runs_the_windows_dll_under_wine(wine_env, tmp_path, monkeypatch):
+    # fmpy's remoting: its Linux client binary in the FMU talks over TCP to its Windows server, which loads
+    # our DLL, in a Wine process (FMI 2 only in fmpy). fmpy starts `wine64`, which Debian keeps in
+    # /usr/lib/wine: put it on PATH for this test.
+    for key in ("WINEPREFIX", "WINEDEBUG", "WINEDLLOVERRIDES"):
+        monkeypatch.setenv(key, wine_env[key])
+    if not shutil.which("wine64"):
+        wine64 = Path("/usr/lib/wine/wine64")
+        assert wine64.is_file(), "wine64 not found (apt-get install wine64)"
+        (tmp_path / "bin").mkdir()
+        (tmp_path / "bin" / "wine64").symlink_to(wine64)
+        monkeypatch.setenv("PATH", f"{tmp_path / 'bin'}{os.pathsep}{os.environ['PATH']}")
+    path = dfmu.export(tmp_path / "win.fmu", fmi_version=2, platforms="win64")
+    start = {"topdrive.mode": 1, "topdrive.speed_command": 8.0, "bit.model": 1, "bit.weight_on_bit": 5e4}
+    remote = fmpy.simulate_fmu(str(path), stop_time=2.0, output_interval=0.01, start_values=start,
+                               remote_platform="win64", output=["bit.speed", "topdrive.torque"])
+    local = fmpy.simulate_fmu(str(dfmu.packaged_fmu(2)), stop_time=2.0, output_interval=0.01, start_values=start,
+                              output=["bit.speed", "topdrive.torque"])
+    for name in ("bit.speed", "topdrive.torque"):
+        assert np.ptp(local[name]) > 0
+        np.testing.assert_allclose(remote[name], local[name], rtol=RELATIVE_TOLERANCE, atol=0)
