@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -43,8 +44,13 @@ def masters(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def wine_env(tmp_path_factory):
-    require("wine")
-    return wine_environment(tmp_path_factory.mktemp("wineprefix"))
+    wine = require("wine")
+    env = wine_environment(tmp_path_factory.mktemp("wineprefix"))
+    # Make the prefix once, before any test (the first Wine start builds it: tens of seconds). No pipes:
+    # Wine's helper processes outlive the command and would hold them open.
+    subprocess.run([wine, "cmd", "/c", "exit"], env=env, check=True, stdin=subprocess.DEVNULL,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=900)
+    return env
 
 
 @pytest.fixture(scope="module")
