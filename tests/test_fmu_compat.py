@@ -1,14 +1,15 @@
 """`drillstring fmu compat --out DIR`: the compatibility information of every FMU in the FMI cross-check
 layout, checked with fmpy.cross_check's own rules (validate_test_fmu: file sizes, modelDescription, the
-_ref.opt and the CSVs) and its result check (a fresh fmpy run with the _in.csv lies in the band around
-_ref.csv)."""
+_ref.opt and the CSVs) and the check of a result against the reference (a fresh fmpy run with the _in.csv
+stays within RelTol of the signal's range of _ref.csv at every sample; fmpy's own band check,
+fmpy.cross_check.validate_result, needs scipy, which the tests do not install)."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 fmpy = pytest.importorskip("fmpy")
-from fmpy.cross_check import validate_result  # noqa: E402
 from fmpy.cross_check.validate_vendor_repo import read_csv, validate_test_fmu  # noqa: E402
 from fmpy.util import read_ref_opt_file  # noqa: E402
 
@@ -41,6 +42,9 @@ def test_compat_folder_passes_the_cross_check_rules_and_reproduces(compat, model
     signal = read_csv(folder / f"{model}_in.csv") if has_inputs else None
     result = fmpy.simulate_fmu(str(folder / f"{model}.fmu"), stop_time=opt["StopTime"], step_size=opt["StepSize"],
                                output_interval=opt["StepSize"], input=signal, output=list(reference.dtype.names[1:]))
-    assert not validate_result(result, reference, opt["StartTime"], opt["StopTime"])
+    np.testing.assert_array_equal(result["time"], reference["time"])
+    for name in reference.dtype.names[1:]:
+        span = max(np.ptp(reference[name]), np.abs(reference[name]).max(), 1e-300)
+        assert np.abs(result[name] - reference[name]).max() <= opt["RelTol"] * span, name
     moving = [n for n in reference.dtype.names[1:] if reference[n].max() > reference[n].min()]
     assert moving  # the reference run does something
