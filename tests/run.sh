@@ -9,6 +9,10 @@ PY=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
+# Cross compilers, Wine and qemu-user for the FMUs' Windows and ARM binaries and their tests (apt-get when
+# root and missing; otherwise it only says what is missing). Installed first: pip then builds the cross
+# binaries into every FMU.
+bash tests/install_toolchains.sh
 .venv/bin/python -m pip install --quiet --disable-pip-version-check ".[test]"
 export PATH="$PWD/.venv/bin:$PATH"  # cmake, ninja and python of the venv
 
