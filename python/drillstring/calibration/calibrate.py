@@ -53,6 +53,7 @@ IDENTIFIED_BELOW = 0.05  # relative standard deviation above which a parameter i
 FD_STEP = 0.05  # relative forward-difference step of the Jacobian: wide enough to step over the fine-scale
 # roughness that chaotic features add to the misfit, so the slopes (and the uncertainty) are those of the trend
 PENALTY = 1e3  # scaled residual of a candidate that failed to run (out of range, NaN feature)
+REALISATION_STEP = 1e-7  # relative offsets of the replicas at the fit that measure the misfit's chaotic scatter
 SCATTER_STEP = 0.01  # relative offset of the replicas that measure the model's own feature scatter
 PROFILE_SPAN = 0.2  # the misfit profiles run over ±20 % of each fitted value
 DEFAULT_SPAN = 4.0  # default bounds: initial/4 .. initial*4, inside the table's range
@@ -397,6 +398,7 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
               initial: Optional[Mapping[str, float]] = None, segments: Optional[Sequence[feat.Segment]] = None,
               rel_floor: float = 0.002, cycle_floor: float = 0.02, max_evaluations: int = 200,
               identified_below: float = IDENTIFIED_BELOW, profile_points: int = 5, scatter_replicas: int = 6,
+              realisation_replicas: int = 4,
               serial: bool = False, client=None, scheduler: Optional[str] = None,
               workers: int = 2, progress: Union[bool, Callable[[int, float], None]] = False,
               seed: int = 0) -> CalibrationResult:
@@ -412,10 +414,12 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
 
     ``scatter_replicas`` runs of the start point offset by ±1 % measure how much each feature scatters
     from one chaotic realisation to the next; that spread is added (in quadrature) to its scale.
+    ``realisation_replicas`` runs at the fit offset by ±1e-7 (another realisation, the same physics)
+    measure how much the misfit itself scatters; the confidence set below is widened by that scatter.
 
     Uncertainty: ``sigma`` is the larger of the Jacobian's ``s²·(JᵀJ)⁻¹`` and the half-range of every
-    evaluated point within the 68 % misfit threshold (``interval``), so a flat or rough direction is
-    not reported as precise.
+    evaluated point within the 68 % misfit threshold (``interval``) raised by the misfit's own chaotic
+    scatter, so a flat or rough direction is not reported as precise.
     """
     start = _time.perf_counter()
     if not isinstance(case, Case):
@@ -534,7 +538,16 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
             with np.errstate(invalid="ignore", divide="ignore"):
                 corr = np.where(np.isfinite(cov_u / np.outer(sd_u, sd_u)), cov_u / np.outer(sd_u, sd_u), np.nan)
             message += "; the best point evaluated is taken (better than where the search stopped)"
-        sd_set, interval = _confidence_set(cache, u, cost, len(r))
+        # The misfit of a chaotic record is itself a draw: runs at the fit that differ only in the
+        # realisation (offsets of REALISATION_STEP, far below any physical effect) scatter in cost. A point
+        # whose misfit lies within that scatter of the best cannot be told from it by this record.
+        noise = 0.0
+        if realisation_replicas and problem.objective == "features":
+            offsets = REALISATION_STEP * np.arange(1, int(realisation_replicas) + 1)
+            reps = [np.clip(u * (1.0 + d * np.resize([1.0, -1.0], u.size)), lower, upper) for d in offsets]
+            rep_costs = [float(np.sum(rr ** 2)) for rr in residuals(reps)]
+            noise = max(0.0, float(np.mean(rep_costs)) - cost) + float(np.std(rep_costs + [cost]))
+        sd_set, interval = _confidence_set(cache, u, cost, len(r), noise)
         sd_u = np.maximum(sd_u, sd_set)
         labels = [f"{ch} | {lab} | {what}" for ch, lab, what in problem.keys]
         fitted_sim = problem.measured + r * problem.scale
@@ -553,15 +566,17 @@ def calibrate(case: Case, data: RigData, fit: Union[str, Sequence[str]], window:
         profiles=profiles, data=data, interval=bounds_seen)
 
 
-def _confidence_set(cache: Mapping[Tuple[float, ...], np.ndarray], u: np.ndarray, cost: float, m: int):
+def _confidence_set(cache: Mapping[Tuple[float, ...], np.ndarray], u: np.ndarray, cost: float, m: int,
+                    noise: float = 0.0):
     """Half-width and range, per scaled parameter, of every evaluated point whose misfit is within the
-    68 % threshold ``cost + s²·χ²₀.₆₈(n)`` of the best: an uncertainty that also sees a rough or
-    multi-modal misfit, where the local Jacobian alone would be too confident."""
+    68 % threshold ``cost + s²·χ²₀.₆₈(n) + noise`` of the best (``noise``: the scatter of the misfit
+    between chaotic realisations at the fit): an uncertainty that also sees a rough or multi-modal
+    misfit, where the local Jacobian alone would be too confident."""
     from scipy.stats import chi2
 
     n = u.size
     s2 = max(1.0, cost / max(m - n, 1))
-    threshold = cost + s2 * float(chi2.ppf(0.6827, n))
+    threshold = cost + s2 * float(chi2.ppf(0.6827, n)) + noise
     near = np.array([k for k, r in cache.items() if float(np.sum(r ** 2)) <= threshold] or [tuple(u)])
     lo, hi = near.min(axis=0), near.max(axis=0)
     return 0.5 * (hi - lo), list(zip(lo, hi))
