@@ -2,7 +2,8 @@
 
 No public field record with a permissive licence is at hand, so the example data are made by the model
 itself from documented "true" parameters (truth.toml: mu_s = 0.45, mu_d = 0.225, k_t = 0.1 1/s,
-transition speed 0.5 rad/s) and recorded the way a rig records (drillstring.data.synthetic):
+transition speed 0.5 rad/s, the ramp law side_friction.model = 0) and recorded the way a rig records
+(drillstring.data.synthetic):
 
 * surface channels at 5 Hz, each on its own jittered stamps (+-20 ms), logged with a 0.2 s delay:
   SRPM (top-drive speed, rpm, quantised to 0.5 rpm), STOR (surface torque, kN.m, 1 % Gaussian noise),

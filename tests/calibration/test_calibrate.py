@@ -35,14 +35,17 @@ def test_plateaus_without_the_start_up_say_nothing_on_mu_s():
 
 
 def test_stick_slip_record_fits_mu_d_and_reports_an_honest_mu_s_uncertainty():
-    # Under the present transition-speed law the stick-slip features at 40 RPM scatter like a chaotic
-    # system's: the misfit is rough in μ_s. The calibrator must not claim more than the record holds:
-    # the reported 2-sigma range of μ_s covers the truth.
+    # Under the ramp law (side_friction.model 0) the stick-slip features at 40 RPM scatter like a chaotic
+    # system's: the misfit is rough in μ_s, and runs at the fit that differ only in their realisation
+    # differ in misfit. The calibrator must not claim more than the record holds: the reported 2-sigma
+    # ranges cover the truth, and μ_s, which the fit misses by several percent, is not called identified.
     case, rig = record("stick_slip")
     res = ds.calibrate(case, rig, fit=[MU_S, MU_D], window=(0.0, 300.0), target=["topdrive.torque", "bit.speed"],
                        initial={MU_S: 0.40, MU_D: 0.25}, serial=True)
     assert res.values[MU_D] == pytest.approx(TRUE[MU_D], rel=0.03)
-    assert abs(res.values[MU_S] - TRUE[MU_S]) <= 2.0 * res.sigma[MU_S]
+    for name in (MU_S, MU_D):
+        assert abs(res.values[name] - TRUE[name]) <= 2.0 * res.sigma[name], name
+    assert not res.identified(MU_S)
     assert any("stuck_fraction" in k for k in res.residuals)  # the downhole channel is used
 
 
