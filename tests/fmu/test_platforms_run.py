@@ -18,7 +18,7 @@ import pytest
 
 import drillstring.fmu as dfmu
 from tests.helpers.platforms import Unpacked, build_master, max_relative_difference, require, run, wine_environment
-from physics_support import SALDIVAR_MONDIE
+from tests.helpers.physics import SALDIVAR_MONDIE
 
 CROSS = ("x86_64-windows", "aarch64-linux")
 RELATIVE_TOLERANCE = 1e-12
