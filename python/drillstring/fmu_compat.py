@@ -52,6 +52,10 @@ SCENARIOS: Dict[str, Dict[str, Callable[[float], float]]] = {
                            "measured.speed": _ramp(1.0, 4.0, 0.0, 10.0)},
     # The measured bit speed raised to 10 rad/s: the weight on bit follows the law.
     "WobController": {"measured.bit_speed": _ramp(0.5, 3.0, 0.0, 10.0)},
+    # A WOB set point of 50 kN while the measured hook load falls from its off-bottom value (taken at the
+    # first sample) by 40 kN: the block velocity rises under its rate limit, then eases off.
+    "AutoDriller": {"setpoint.weight_on_bit": _ramp(0.5, 3.0, 0.0, 5.0e4),
+                    "measured.hook_load": _ramp(1.0, 6.0, 1.0e6, 9.6e5)},
 }
 
 

@@ -12,6 +12,7 @@ run:
 from __future__ import annotations
 
 import argparse
+import platform
 import re
 import shutil
 import subprocess
@@ -94,7 +95,10 @@ def binary_and_token(unzipdir: Path) -> tuple[Path, int, str]:
     md = (unzipdir / "modelDescription.xml").read_text()
     version = 3 if 'fmiVersion="3' in md else 2
     token = re.search(r'(?:guid|instantiationToken)="([^"]+)"', md).group(1)  # type: ignore[union-attr]
-    (so,) = (unzipdir / "binaries").glob("*/*.so")
+    # this machine's binary (an FMU may also carry other platforms' .so files, e.g. aarch64-linux)
+    machine = platform.machine()
+    folder = ("linux64" if machine == "x86_64" else f"{machine}-linux") if version == 2 else f"{machine}-linux"
+    (so,) = (unzipdir / "binaries" / folder).glob("*.so")
     return so, version, token
 
 
