@@ -7,6 +7,7 @@
 #                              aarch64 libc that qemu-aarch64 -L /usr/aarch64-linux-gnu runs them on
 #   wine64, wine               runs the Windows DLL headless (our C master; fmpy's remoting server)
 #   qemu-user                  runs the ARM binaries (qemu-aarch64)
+#   binutils                   nm, readelf, objdump: the export and import checks of every binary
 set -euo pipefail
 need=()
 command -v x86_64-w64-mingw32-g++-posix >/dev/null 2>&1 || command -v x86_64-w64-mingw32-g++ >/dev/null 2>&1 \
@@ -15,6 +16,7 @@ command -v aarch64-linux-gnu-g++ >/dev/null 2>&1 || need+=(g++-aarch64-linux-gnu
 [ -e /usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1 ] || need+=(libc6-dev-arm64-cross)
 command -v wine >/dev/null 2>&1 && [ -x /usr/lib/wine/wine64 ] || need+=(wine64 wine)
 command -v qemu-aarch64 >/dev/null 2>&1 || need+=(qemu-user)
+{ command -v nm && command -v readelf && command -v objdump; } >/dev/null 2>&1 || need+=(binutils)
 if [ ${#need[@]} -eq 0 ]; then
   exit 0
 fi

@@ -57,9 +57,7 @@ def test_torque_below_breakaway_never_moves_the_bit_under_the_stick_band():
               "side_friction.static_coefficient": 0.3, "side_friction.dynamic_coefficient": 0.2,
               "side_friction.transition_speed": 0.5}
     core = _core.Core(params)
-    capacity = core.grid()["total_static_capacity"] if "total_static_capacity" in core.grid() else None
-    if capacity is None:
-        pytest.skip("grid reports no total static capacity")
+    capacity = core.grid()["total_static_capacity"]
     res = core.run(20.0, 0.01, {"topdrive.motor_torque": 0.3 * capacity})
     assert np.all(res["bit.speed"] == 0.0)
     assert res["topdrive.speed"][-1] == 0.0  # the string comes to rest exactly

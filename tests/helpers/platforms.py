@@ -33,14 +33,13 @@ ARM_SYSROOT = Path("/usr/aarch64-linux-gnu")
 
 
 def require(tool: str) -> str:
-    """The path of ``tool``; missing: pytest.fail in CI (``CI`` set), else pytest.skip, naming the package."""
+    """The path of ``tool``; missing: a skip naming the package, which fails under CI like every skip
+    (tests/helpers/skip_policy.py)."""
     path = shutil.which(tool)
     if path:
         return path
     message = (f"{tool} is not installed (apt-get install {TOOLS.get(tool, tool)}, or run "
                "tests/install_toolchains.sh as root)")
-    if os.environ.get("CI"):
-        pytest.fail(message)
     pytest.skip(message)
     raise AssertionError  # not reached
 
