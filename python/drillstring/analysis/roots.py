@@ -24,7 +24,9 @@ import numpy as np
 
 Rect = Tuple[float, float, float, float]  # (re_min, re_max, im_min, im_max)
 
-# f(s, problem) → values: the characteristic function of problem ``problem[i]`` at ``s[i]``.
+# f(s, problem) → values: the characteristic function of problem ``problem[i]`` at ``s[i]``. It may also have
+# ``f.gathered(points, index, problem)`` = f(points[index], problem), for problems whose f shares the part that
+# depends on s alone (the strings of one map): that part is then computed once per point of ``points``.
 BatchFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 _ACTIVE, _DONE, _ZERO, _FAILED = 0, 1, 2, 3  # states of a contour segment being refined
@@ -37,6 +39,18 @@ class RootFindingError(RuntimeError):
 
 def _single(f: Callable) -> BatchFunction:
     return lambda s, problem: f(s)
+
+
+def _same_rows(rows: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """(first, group): the index of the first of each distinct row of ``rows`` and the group of every row
+    (rows[i] == rows[first[group[i]]]); by a lexicographic sort, much faster than np.unique(axis=0)."""
+    order = np.lexsort(rows.T[::-1])
+    ordered = rows[order]
+    new = np.ones(len(rows), dtype=bool)
+    new[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    group = np.empty(len(rows), dtype=int)
+    group[order] = np.cumsum(new) - 1
+    return order[new], group
 
 
 def _windings(F: BatchFunction, z0: np.ndarray, z1: np.ndarray, problem: np.ndarray, max_step: float,
@@ -60,18 +74,34 @@ def _windings(F: BatchFunction, z0: np.ndarray, z1: np.ndarray, problem: np.ndar
     state = np.full(E, _ACTIVE)
     messages = [""] * E
 
+    def rates(both, e):
+        both = np.asarray(both, dtype=complex)
+        v, vh = both[:len(e)], both[len(e):]
+        return v, np.abs((vh - v) / (step[e] * v))
+
     def sample(t, e):
         z = z0[e] + (z1[e] - z0[e]) * t
         pe = problem[e]
-        both = np.asarray(F(np.concatenate([z, z + step[e] * direction[e]]), np.concatenate([pe, pe])),
-                          dtype=complex)
-        v, vh = both[:len(z)], both[len(z):]
-        return v, np.abs((vh - v) / (step[e] * v))
+        return rates(F(np.concatenate([z, z + step[e] * direction[e]]), np.concatenate([pe, pe])), e)
 
-    t = np.tile(np.linspace(0.0, 1.0, n0 + 1), E)
+    t0 = np.linspace(0.0, 1.0, n0 + 1)
+    t = np.tile(t0, E)
     eid = np.repeat(np.arange(E), n0 + 1)
+    gathered = getattr(F, "gathered", None)
     with np.errstate(divide="ignore", invalid="ignore"):
-        vals, rate = sample(t, eid)
+        if gathered is None:
+            vals, rate = sample(t, eid)
+        else:
+            # The first samples of segments with the same end points (the same rectangle of many problems)
+            # are the same points: evaluate the shared part there once. The points are computed by the
+            # expressions of sample(), so every value is the one sample() gives.
+            ends = np.stack([z0.real, z0.imag, z1.real, z1.imag], axis=1).view(np.uint64)  # bits: -0.0 ≠ 0.0
+            first, gid = _same_rows(ends)
+            zf = z0[first][:, None] + (z1[first] - z0[first])[:, None] * t0[None, :]
+            points = np.concatenate([zf.ravel(), (zf + (step[first] * direction[first])[:, None]).ravel()])
+            at = gid[eid] * (n0 + 1) + np.tile(np.arange(n0 + 1), E)
+            pe = problem[eid]
+            vals, rate = rates(gathered(points, np.concatenate([at, at + zf.size]), np.concatenate([pe, pe])), eid)
     while len(t):
         stop = np.zeros(E, dtype=bool)  # segments that end in this pass
         bad_finite = ~np.isfinite(vals)
@@ -146,30 +176,38 @@ def _count_many(F: BatchFunction, rects: Sequence[Rect], problems: Sequence[int]
     for attempt in range(_SHIFTS):
         if not pending:
             break
-        z0, z1, prob = [], [], []
-        for i, (x0, x1, y0, y1) in pending:
-            c = [complex(x0, y0), complex(x1, y0), complex(x1, y1), complex(x0, y1), complex(x0, y0)]
-            z0.extend(c[:4])
-            z1.extend(c[1:])
-            prob.extend([problems[i]] * 4)
-        winding, state, messages = _windings(F, np.array(z0), np.array(z1), np.array(prob, dtype=int), max_step)
+        r = np.array([rect for _, rect in pending], dtype=float).reshape(-1, 4)
+        # the corners (x0,y0), (x1,y0), (x1,y1), (x0,y1) and back, real and imaginary parts set exactly
+        c = np.empty((len(pending), 5), dtype=complex)
+        c.real = r[:, [0, 1, 1, 0, 0]]
+        c.imag = r[:, [2, 2, 3, 3, 2]]
+        prob = np.repeat(np.array([problems[i] for i, _ in pending], dtype=int), 4)
+        winding, state, messages = _windings(F, c[:, :4].ravel(), c[:, 1:].ravel(), prob, max_step)
+        state = state.reshape(-1, 4)
+        # the edges in order, as counted one after the other: the first zero or failure decides
+        undone = state != _DONE
+        has_first = undone.any(axis=1)
+        first = np.argmax(undone, axis=1)
+        first_state = state[np.arange(len(pending)), first]
+        n = winding.reshape(-1, 4).sum(axis=1) / (2.0 * math.pi)
+        kk = np.round(n)
+        with np.errstate(invalid="ignore"):
+            failed = has_first & (first_state == _FAILED)
+            not_integer = ~has_first & ~(np.abs(n - kk) <= 0.05)
+        bad = np.nonzero(failed | not_integer)[0]
+        if len(bad):  # the first box in order with a failure raises, as when counted one by one
+            k = int(bad[0])
+            if failed[k]:
+                raise RootFindingError(messages[4 * k + int(first[k])])
+            raise RootFindingError(f"winding number {n[k]:.3f} is not an integer on {pending[k][1]}")
         again: List[Tuple[int, Rect]] = []
-        for k, (i, rect) in enumerate(pending):
-            edges = range(4 * k, 4 * k + 4)
-            # the edges in order, as counted one after the other: the first zero or failure decides
-            first = next((e for e in edges if state[e] != _DONE), None)
-            if first is not None and state[first] == _FAILED:
-                raise RootFindingError(messages[first])
-            if first is not None:  # a zero on this contour: shift the edges outwards
-                x0, x1, y0, y1 = rect
-                e = 1e-7 * (1 + abs(x1 - x0) + abs(y1 - y0)) * (attempt + 1) * math.pi
-                again.append((i, (x0 - e, x1 + e, y0 - e, y1 + e)))
-                continue
-            n = float(np.sum(winding[4 * k:4 * k + 4])) / (2.0 * math.pi)
-            kk = int(round(n))
-            if abs(n - kk) > 0.05:
-                raise RootFindingError(f"winding number {n:.3f} is not an integer on {rect}")
-            out[i] = (kk, rect)
+        for k in np.nonzero(has_first)[0]:  # a zero on this contour: shift the edges outwards
+            i, (x0, x1, y0, y1) = pending[k]
+            e = 1e-7 * (1 + abs(x1 - x0) + abs(y1 - y0)) * (attempt + 1) * math.pi
+            again.append((i, (x0 - e, x1 + e, y0 - e, y1 + e)))
+        for k in np.nonzero(~has_first)[0]:
+            i, rect = pending[k]
+            out[i] = (int(kk[k]), rect)
         pending = again
     if pending:
         raise RootFindingError(f"a zero lies on the contour of {tuple(rects[pending[0][0]])}")

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -70,9 +70,20 @@ def operating_point(parameters: Optional[dict], speed_command: float, weight_on_
     k·ζ_i·T_i·ω0 per section. Mode 1: ω0 = Ω; mode 2: c_a(Ω − ω0) = T_b(ω0) + k·Σζ_iT_i·ω0 (bisection on
     (0, Ω]; the root nearest Ω if several).
     """
+    p = _params(parameters)
+    return _steady_rotation(p, lambda: _string_damping(p, parameters, sections), speed_command, weight_on_bit)
+
+
+def _string_damping(p: dict, parameters: Optional[dict], sections) -> float:
+    """k·Σζ_iT_i: the steady torque per unit speed that the distributed damping adds along the string."""
     from ..geometry import sections_of
 
-    p = _params(parameters)
+    return p["damping.viscous"] * sum(s["impedance"] * s["travel_time"] for s in sections_of(parameters, sections))
+
+
+def _steady_rotation(p: dict, string_damping: Callable[[], float], speed_command: float,
+                     weight_on_bit: float) -> OperatingPoint:
+    """:func:`operating_point` from the checked parameters ``p`` (``string_damping()`` gives k·Σζ_iT_i)."""
     omega = float(speed_command)
     weight = float(weight_on_bit)
     if not (math.isfinite(omega) and omega > 0.0):
@@ -87,7 +98,7 @@ def operating_point(parameters: Optional[dict], speed_command: float, weight_on_
         weight = 0.0
     tb = (lambda w: bit_torque(p, w, weight)) if model == 1 else (lambda w: 0.0)
     slope = (lambda w: bit_damping_slope(p, w, weight)) if model == 1 else (lambda w: 0.0)
-    D = p["damping.viscous"] * sum(s["impedance"] * s["travel_time"] for s in sections_of(parameters, sections))
+    D = string_damping()
     mode = int(p["topdrive.mode"])
     if mode == 1:
         w0 = omega
@@ -113,11 +124,12 @@ def operating_point(parameters: Optional[dict], speed_command: float, weight_on_
                                  f"topdrive.speed_command = {omega:g} rad/s (c_a·Ω is below the bit torque at "
                                  "every speed; nothing to linearise about)")
             lo, hi = grid[up[0]], grid[up[0] - 1]
+        hi_negative = f(hi) < 0.0  # hi only ever moves to a mid of the same sign: evaluated once
         for _ in range(200):
             mid = 0.5 * (lo + hi)
             if mid == lo or mid == hi:  # lo and hi are neighbouring floats: nothing changes any more
                 break
-            if (f(mid) < 0.0) == (f(hi) < 0.0):
+            if (f(mid) < 0.0) == hi_negative:
                 hi = mid
             else:
                 lo = mid
@@ -198,9 +210,25 @@ def velocity_weakening_stabilities(points: Sequence[Tuple[Optional[dict], float,
     sections)`` in one batched root search; None for a point without a steady rotation (where the single
     call raises ValueError)."""
     models, ops, where = [], [], []
+    # The points of a map usually share their string (only inputs change): its parameters are checked and
+    # its model built once; each point then needs only its operating point. linearized_model's values.
+    strings: Dict[str, Any] = {}
     for i, (parameters, omega, weight, sections) in enumerate(points):
+        key = repr((sorted((parameters or {}).items(), key=lambda kv: kv[0]), sections))
         try:
-            model, op = linearized_model(parameters, omega, weight, sections)
+            if key not in strings:
+                try:
+                    p = _params(parameters)
+                    strings[key] = (p, _string_damping(p, parameters, sections),
+                                    StringModel.from_parameters(parameters, sections))
+                except ValueError as e:
+                    strings[key] = e
+            string = strings[key]
+            if isinstance(string, ValueError):
+                raise string
+            p, damping, model = string
+            op = _steady_rotation(p, lambda: damping, omega, weight)
+            model = model.with_(bit_damping=op.bit_damping)
         except ValueError:
             continue
         models.append(model)

@@ -400,15 +400,15 @@ def batch_determinant(models: Sequence[StringModel]) -> Callable[[np.ndarray, np
     first = [models[int(np.nonzero(family == f)[0][0])] for f in range(len(keys))]
     bit_damping = np.array([m.bit_damping for m in models], dtype=float)
 
+    def det(rep, sf, cb):
+        A, B, C, D = rep.chain(sf)
+        zb = rep.bit_inertia * sf + cb
+        p, q = rep._top_row(sf)
+        return p * (D - zb * B) - q * (C - zb * A)
+
     def F(s, k):
         s = np.asarray(s, dtype=complex)
         k = np.asarray(k, dtype=int)
-        def det(rep, sf, cb):
-            A, B, C, D = rep.chain(sf)
-            zb = rep.bit_inertia * sf + cb
-            p, q = rep._top_row(sf)
-            return p * (D - zb * B) - q * (C - zb * A)
-
         if len(first) == 1:
             return det(first[0], s, bit_damping[k])
         out = np.empty(s.shape, dtype=complex)
@@ -418,6 +418,21 @@ def batch_determinant(models: Sequence[StringModel]) -> Callable[[np.ndarray, np
             out[sel] = det(first[f], s[sel], bit_damping[k[sel]])
         return out
 
+    def gathered(points, index, k):
+        """F(points[index], k): the chain and the top row once per point (one string), then each
+        sample's c_B in the same formula as det, so the values are F's."""
+        points = np.asarray(points, dtype=complex)
+        k = np.asarray(k, dtype=int)
+        if len(first) != 1:
+            return F(points[index], k)
+        rep = first[0]
+        A, B, C, D = rep.chain(points)
+        p, q = rep._top_row(points)
+        s = points[index]
+        zb = rep.bit_inertia * s + bit_damping[k]
+        return p[index] * (D[index] - zb * B[index]) - q[index] * (C[index] - zb * A[index])
+
+    F.gathered = gathered  # type: ignore[attr-defined]
     return F
 
 
