@@ -70,12 +70,45 @@ def test_batched_roots_equal_the_roots_found_one_at_a_time():
         np.testing.assert_allclose(got, alone, rtol=1e-12, atol=1e-12)
 
 
+def test_gathered_determinant_is_the_determinant_at_the_gathered_points():
+    rng = np.random.default_rng(11)
+    pts = rng.uniform(-5.0, 2.0, 50) + 1j * rng.uniform(-60.0, 60.0, 50)
+    index = rng.integers(0, 50, 700)
+    for ms in ([m.with_(bit_damping=c) for m in models()[2:3] for c in (-300.0, 0.0, 45.0)], models()):
+        F = batch_determinant(ms)  # one string (the shared chain) and many (the fallback)
+        k = rng.integers(0, len(ms), 700)
+        np.testing.assert_array_equal(F.gathered(pts, index, k), F(pts[index], k))
+
+
+def test_shared_samples_give_the_roots_of_the_plain_batch_function():
+    base = StringModel([LINES[0], LINES[1]], top=2000.0, bit_inertia=89.0, damping=0.05)
+    family = [base.with_(bit_damping=c) for c in np.linspace(-400.0, 400.0, 9)]
+    rects = [(a, b, -0.02 * c, c) for a, b, c in (default_strip(m) for m in family)]
+    F = batch_determinant(family)
+    calls = []
+
+    def plain(s, k):  # F without F.gathered: every sample evaluated on its own
+        calls.append(len(s))
+        return F(s, k)
+
+    shared = find_roots_batch(F, rects, conjugate_symmetric=True)
+    alone = find_roots_batch(plain, rects, conjugate_symmetric=True)
+    assert calls and all(len(r) > 0 for r in shared)
+    for a, b in zip(shared, alone):
+        np.testing.assert_array_equal(a, b)
+
+
 def test_velocity_weakening_stabilities_equal_single_calls():
     from drillstring.case import load_case
 
     case = load_case(Path(__file__).parents[2] / "examples" / "saldivar_mondie.toml")
     points = [(case.parameters, omega, w, case.sections) for omega, w in ((10.0, 97347.0), (14.0, 40000.0),
                                                                           (6.5, 120000.0), (1.0, 2e6))]
+    # other strings among them (each set of parameters is set up once), one of them invalid
+    heavier = {**case.parameters, "bit.inertia": 150.0}
+    points += [(heavier, 10.0, 97347.0, case.sections), (dict(case.parameters), 9.0, 97347.0, case.sections),
+               ({**case.parameters, "bit.inertia": -1.0}, 10.0, 97347.0, case.sections),
+               (heavier, 8.0, 60000.0, case.sections)]
     batch = velocity_weakening_stabilities(points)
     for (p, omega, w, secs), got in zip(points, batch):
         try:
@@ -85,8 +118,8 @@ def test_velocity_weakening_stabilities_equal_single_calls():
             continue
         assert got is not None and got[0].unstable_count == st.unstable_count
         np.testing.assert_allclose(got[0].roots, st.roots, rtol=1e-12, atol=1e-12)
-        assert got[1].bit_speed == op.bit_speed
-    assert batch[-1] is None
+        assert got[1] == op
+    assert batch[3] is None and batch[6] is None and batch[4] is not None
 
 
 def _count_chain_calls(monkeypatch):
@@ -102,7 +135,7 @@ def _count_chain_calls(monkeypatch):
 
 
 def test_a_resumed_sweep_reads_its_linear_results_and_computes_none(tmp_path, monkeypatch):
-    from drillstring.sweep import load_sweep, run_sweep
+    from drillstring.sweep import linear_boundary_grid, load_sweep, run_sweep
 
     sweep = load_sweep(write_sweep(tmp_path, linear="velocity_weakening"))
     out = tmp_path / "out"
@@ -112,6 +145,10 @@ def test_a_resumed_sweep_reads_its_linear_results_and_computes_none(tmp_path, mo
     stored = json.loads((out / "linear.json").read_text())
     assert set(stored["points"]) == {"_".join(map(str, i)) for i in sweep.points()}
     assert np.asarray(stored["grids"]["5"]).shape == (5, 5)
+    calls.clear()
+    fresh = linear_boundary_grid(sweep, 5)[2]  # the stored boundary is the one computed afresh, to the bit
+    assert calls
+    np.testing.assert_array_equal(np.asarray(stored["grids"]["5"], dtype=float), fresh)
     calls.clear()
     again = run_sweep(sweep, out, serial=True, plot=True, linear_resolution=5)
     assert again.computed == 0 and calls == []  # nothing recomputed: not one evaluation of Δ

@@ -201,11 +201,11 @@ def _count_many(F: BatchFunction, rects: Sequence[Rect], problems: Sequence[int]
                 raise RootFindingError(messages[4 * k + int(first[k])])
             raise RootFindingError(f"winding number {n[k]:.3f} is not an integer on {pending[k][1]}")
         again: List[Tuple[int, Rect]] = []
-        for k in np.nonzero(has_first)[0]:  # a zero on this contour: shift the edges outwards
+        for k in np.nonzero(has_first)[0].tolist():  # a zero on this contour: shift the edges outwards
             i, (x0, x1, y0, y1) = pending[k]
             e = 1e-7 * (1 + abs(x1 - x0) + abs(y1 - y0)) * (attempt + 1) * math.pi
             again.append((i, (x0 - e, x1 + e, y0 - e, y1 + e)))
-        for k in np.nonzero(~has_first)[0]:
+        for k in np.nonzero(~has_first)[0].tolist():
             i, rect = pending[k]
             out[i] = (int(kk[k]), rect)
         pending = again

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -227,7 +228,7 @@ def velocity_weakening_stabilities(points: Sequence[Tuple[Optional[dict], float,
             if isinstance(string, ValueError):
                 raise string
             p, damping, model = string
-            op = _steady_rotation(p, lambda: damping, omega, weight)
+            op = _steady_rotation(p, partial(float, damping), omega, weight)
             model = model.with_(bit_damping=op.bit_damping)
         except ValueError:
             continue

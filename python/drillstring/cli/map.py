@@ -64,8 +64,5 @@ def run_map(args: argparse.Namespace) -> int:
         for k, v in res.files.items():
             print(f"  {k}: {v}")
         if res.failed:
-            st = res.dataset["status"].values.ravel()
-            err = res.dataset["error"].values.ravel()
-            first = next(e for s, e in zip(st, err) if s == "failed")
-            print(f"  first failure: {first}")
+            print(f"  first failure: {res.first_failure}")
     return 0

@@ -22,7 +22,7 @@ from .point import constant_input
 from .spec import Sweep
 from .store import write_json
 
-__all__ = ["LINEAR_FILE", "boundary_axes", "linear_growths", "linear_results", "read_linear",
+__all__ = ["LINEAR_FILE", "boundary_axes", "linear_growths", "linear_results", "missing_linear", "read_linear",
            "submit_linear", "collect_linear"]
 
 LINEAR_FILE = "linear.json"
@@ -88,7 +88,7 @@ def read_linear(sweep: Sweep, out: Path) -> Dict[str, Any]:
     return {"points": doc.get("points", {}), "grids": doc.get("grids", {})}
 
 
-def _missing(sweep: Sweep, stored: Dict[str, Any], resolution: int):
+def missing_linear(sweep: Sweep, stored: Dict[str, Any], resolution: int):
     """The overrides still to compute, as (label, overrides) with label ("point", key) or ("grid", k)."""
     todo: List[Tuple[Tuple[str, Any], Dict[str, float]]] = []
     for idx in sweep.points():
@@ -112,7 +112,7 @@ def submit_linear(client, sweep: Sweep, out: Path, resolution: int, base=None) -
     """Submits the missing linear results (every point; the boundary grid of ``resolution``, none for 0) to
     ``client`` in chunks; returns (futures, labels per chunk) for :func:`collect_linear`, or None when
     nothing is missing."""
-    todo = _missing(sweep, read_linear(sweep, out), resolution)
+    todo = missing_linear(sweep, read_linear(sweep, out), resolution)
     if not todo:
         return None
     workers = max(1, len(client.nthreads()))
@@ -150,7 +150,7 @@ def collect_linear(sweep: Sweep, out: Path, resolution: int, submitted: Optional
 def linear_results(sweep: Sweep, out: Path, resolution: int = 0) -> Dict[str, Any]:
     """The stored linear results (see :func:`read_linear`), computing in this process what is missing: every
     point, and the boundary grid of ``resolution`` (none for 0) of a two-axis sweep."""
-    todo = _missing(sweep, read_linear(sweep, out), resolution)
+    todo = missing_linear(sweep, read_linear(sweep, out), resolution)
     if todo:
         _store(sweep, out, resolution, [label for label, _ in todo],
                linear_growths(sweep.base, [ov for _, ov in todo]))

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Dict, Optional, Union
+from typing import Any, Callable, Dict, Optional, Tuple, Union
 
 import numpy as np
 
 from .dataset import assemble, save_dataset
-from .linear import collect_linear, submit_linear
+from .linear import collect_linear, missing_linear, read_linear, submit_linear
+from .outputs import current_outputs, outputs_key, record_outputs
 from .plot import plot_map
 from .point import evaluate_point
 from .spec import Sweep
@@ -20,16 +20,29 @@ from .store import point_path, prepare_out, read_points, write_json
 __all__ = ["SweepOutcome", "require_sweep_dependencies", "run_sweep"]
 
 
-@dataclass
 class SweepOutcome:
-    """What :func:`run_sweep` did: the dataset, how many points it computed, found on disk and saw fail."""
+    """What :func:`run_sweep` did: the dataset, how many points it computed, found on disk and saw fail,
+    its wall time, the files written (or found current) and the error of the first failed point ("" if
+    none). A resume that found its dataset current reads ``dataset`` from ``out`` on first use."""
 
-    dataset: Any  # xarray.Dataset
-    computed: int
-    reused: int
-    failed: int
-    wall_time: float
-    files: Dict[str, str]
+    def __init__(self, dataset: Any, computed: int, reused: int, failed: int, wall_time: float,
+                 files: Dict[str, str], first_failure: str = "", out: Optional[Path] = None):
+        self._dataset = dataset  # xarray.Dataset, or None: loaded from ``out`` when asked for
+        self._out = out
+        self.computed, self.reused, self.failed = computed, reused, failed
+        self.wall_time, self.files, self.first_failure = wall_time, files, first_failure
+
+    @property
+    def dataset(self) -> Any:
+        if self._dataset is None and self._out is not None:
+            from .dataset import load_dataset
+
+            self._dataset = load_dataset(self._out)
+        return self._dataset
+
+    def __repr__(self) -> str:
+        return (f"SweepOutcome(computed={self.computed}, reused={self.reused}, failed={self.failed}, "
+                f"wall_time={self.wall_time:.3g}, files={self.files!r})")
 
 
 def require_sweep_dependencies() -> None:
@@ -37,11 +50,11 @@ def require_sweep_dependencies() -> None:
     from importlib.util import find_spec
 
     missing = []
-    for mod in ("xarray", "dask.distributed"):  # found, not imported: a resume with nothing to run needs no dask
-        try:
-            if find_spec(mod) is None:
-                missing.append(mod)
-        except ImportError:  # the parent package is missing
+    # found, not imported: a resume with nothing to run needs no dask. Top-level names only, since
+    # find_spec("dask.distributed") imports dask to look inside it (a third of such a resume's time);
+    # dask.distributed is the distributed package.
+    for mod, packages in (("xarray", ("xarray",)), ("dask.distributed", ("dask", "distributed"))):
+        if any(find_spec(name) is None for name in packages):
             missing.append(mod)
     if missing:
         raise ValueError(f"sweeps need {' and '.join(missing)}: install them with pip install 'drillstring[sweep]' "
@@ -77,7 +90,9 @@ def run_sweep(sweep: Sweep, out: Union[str, Path], *, scheduler: Optional[str] =
         raise ValueError(f"workers: must be an integer >= 1, got {workers!r}")
     prepare_out(sweep, out)
     with_linear = sweep.linear_boundary != "none" and bool(linear_resolution)
-    grid = linear_resolution if plot and len(sweep.axes) == 2 else 0  # the boundary grid is drawn on the map only
+    drawn = plot and len(sweep.axes) == 2
+    grid = linear_resolution if drawn else 0  # the boundary grid is drawn on the map only
+    boundary = grid if with_linear else 0  # the boundary grid of the map, in OUT/linear.json
     done = read_points(sweep, out)
     todo = [i for i in sweep.points() if i not in done or (retry_failed and done[i].get("status") != "ok")]
     reused = len(sweep.points()) - len(todo)
@@ -92,6 +107,15 @@ def run_sweep(sweep: Sweep, out: Union[str, Path], *, scheduler: Optional[str] =
         finished += 1
         report(finished, total)
 
+    if not todo:
+        # nothing to simulate: when the dataset and the map on disk are those of these points and linear
+        # results, they stay as they are (no xarray, no matplotlib, no cluster)
+        stored = read_linear(sweep, out) if with_linear else None
+        if stored is None or not missing_linear(sweep, stored, grid):
+            files = current_outputs(out, outputs_key(sweep, done, stored, boundary, drawn))
+            if files is not None:
+                return SweepOutcome(None, 0, reused, _failed(done), time.perf_counter() - t0, files,
+                                    _first_failure(sweep, done), out=out)
     if todo:
         if serial:
             for idx in todo:
@@ -137,10 +161,28 @@ def run_sweep(sweep: Sweep, out: Union[str, Path], *, scheduler: Optional[str] =
         closer()
     ds = assemble(sweep, out, linear_resolution=linear_resolution if with_linear else 0)
     files = save_dataset(ds, out)
-    if plot and len(sweep.axes) == 2:
+    if drawn:
         files["map"] = str(plot_map(sweep, ds, out / "map.png", linear_resolution, out=out))
+    # the key from the files as a resume reads them
+    points = read_points(sweep, out)
+    record_outputs(out, outputs_key(sweep, points, read_linear(sweep, out) if with_linear else None, boundary, drawn),
+                   files)
     failed = int(np.sum(ds["status"].values == "failed"))
-    return SweepOutcome(ds, total, reused, failed, time.perf_counter() - t0, files)
+    return SweepOutcome(ds, total, reused, failed, time.perf_counter() - t0, files, _first_failure(sweep, points))
+
+
+def _failed(done: Dict[Tuple[int, ...], dict]) -> int:
+    """The points recorded as failed (a point file without a status counts as failed, as in assemble)."""
+    return sum(1 for doc in done.values() if doc.get("status", "failed") == "failed")
+
+
+def _first_failure(sweep: Sweep, done: Dict[Tuple[int, ...], dict]) -> str:
+    """The error of the first failed point in grid order ("" if none)."""
+    for idx in sweep.points():
+        doc = done.get(idx)
+        if doc is not None and doc.get("status", "failed") == "failed":
+            return str(doc.get("error", ""))
+    return ""
 
 
 def _progress(progress, total):
