@@ -8,7 +8,11 @@ the minimum is the least disturbed figure):
     one batched root search in this process (the CLI splits it into chunks on the sweep's Dask workers);
   * the linear analysis of the 99 sweep points;
   * ``drillstring map`` resumed with every point and the linear results already on disk (a new process,
-    interpreter start-up and imports included; CPU time of the child).
+    interpreter start-up and imports included; CPU time of the child): the dataset and the map on disk are
+    current (``outputs.json``), so they are left as they are;
+  * the same resume with the dataset and the map made again (``outputs.json`` removed first);
+  * the import of the modules a resume may need, each in a fresh interpreter (CPU time above that of an
+    empty one): what a resume that made the dataset and the map again would spend on imports alone.
 
 Targets reported against (not asserted): linear boundary <= 2 s, resumed sweep <= 3 s. The one-at-a-time
 analysis this replaced took 59 of 65 s of the map (the Δ evaluated 162,715 times from Python).
@@ -84,6 +88,18 @@ def main(argv=None):
         verdict = "met" if min(wall, cpu) <= TARGET_RESUME_S else "MISSED"
         print(f"drillstring map, resumed (nothing to compute): wall {wall:6.2f} s, CPU {cpu:6.2f} s"
               f"   target <= {TARGET_RESUME_S:g} s -> {verdict} (CPU; wall on a quiet machine)")
+        stamp = Path(tmp) / "map" / "outputs.json"
+        runs = []
+        for _ in range(args.repeats):
+            if stamp.exists():
+                stamp.unlink()
+            runs.append(_child(cmd))
+        wall, cpu = min(w for w, _ in runs), min(c for _, c in runs)
+        print(f"drillstring map, resumed, dataset and map made again: wall {wall:6.2f} s, CPU {cpu:6.2f} s")
+    empty = min(_child([sys.executable, "-c", "pass"])[1] for _ in range(args.repeats))
+    for mod in ("drillstring.sweep", "xarray", "dask.distributed", "matplotlib.pyplot"):
+        cpu = min(_child([sys.executable, "-c", f"import {mod}"])[1] for _ in range(args.repeats)) - empty
+        print(f"import {mod:<18}: CPU {cpu:5.2f} s")
     print(f"load avg : {' '.join(f'{x:.2f}' for x in os.getloadavg())} (after)")
 
 

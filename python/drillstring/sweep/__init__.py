@@ -2,8 +2,9 @@
 
 Modules: :mod:`.spec` (the sweep file: ``Sweep``, ``Axis``, ``load_sweep``), :mod:`.point` (one point:
 ``evaluate_point`` and the metrics), :mod:`.store` (the point files), :mod:`.runner` (``run_sweep``),
-:mod:`.dataset` (the xarray Dataset: ``assemble``, ``save_dataset``, ``load_dataset``) and :mod:`.plot`
-(``plot_map``).
+:mod:`.dataset` (the xarray Dataset: ``assemble``, ``save_dataset``, ``load_dataset``), :mod:`.plot`
+(``plot_map``), :mod:`.linear` (the linear analysis of the points and the boundary, ``OUT/linear.json``) and
+:mod:`.outputs` (whether the dataset and map in ``OUT`` are current, ``OUT/outputs.json``).
 
 A sweep is a base case (a case file, docs/cases.md) and a grid over any number of axes, each a
 parameter or a constant input of the variable table. Every point is one simulation; its metrics are

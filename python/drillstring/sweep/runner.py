@@ -81,7 +81,8 @@ def run_sweep(sweep: Sweep, out: Union[str, Path], *, scheduler: Optional[str] =
     recomputed (failed ones only with ``retry_failed``). ``progress``: True for a bar on stderr, or a
     callable ``(done, total)``. With a ``linear_boundary``, the linear analysis of every point and of the
     ``linear_resolution``² grid of the boundary runs in batches on the same cluster (:mod:`.linear`) and is
-    kept in ``out/linear.json``, so a resumed sweep recomputes none of it either.
+    kept in ``out/linear.json``, so a resumed sweep recomputes none of it either. With nothing to compute, a
+    dataset and map that ``out/outputs.json`` shows to be current are left as they are (:mod:`.outputs`).
     """
     t0 = time.perf_counter()
     require_sweep_dependencies()
