@@ -15,8 +15,9 @@ points/*.json (one file per finished point: metrics or the error), sweep.nc (or 
 without a netCDF backend; an xarray Dataset), map.png (heat map with the linear stability boundary),
 linear.json (the linear results), outputs.json (what the dataset and map were made from), base_case.toml
 and summary.json. Points already in --out are not recomputed, so an interrupted sweep resumes where it
-stopped, and a rerun with nothing new to compute leaves the dataset and map as they are. By default the points run on a local Dask cluster of --workers processes;
---scheduler tcp://host:8786 sends them to an existing cluster instead. Example:
+stopped, and a rerun with nothing new to compute leaves the dataset and map as they are. By default the
+points run on a local Dask cluster of --workers processes; --scheduler tcp://host:8786 sends them to an
+existing cluster instead. Example:
 
     drillstring map examples/sweeps/saldivar_mondie_sweep.toml --out out/sm_map
 """
