@@ -216,18 +216,17 @@ def velocity_weakening_stabilities(points: Sequence[Tuple[Optional[dict], float,
     strings: Dict[str, Any] = {}
     for i, (parameters, omega, weight, sections) in enumerate(points):
         key = repr((sorted((parameters or {}).items(), key=lambda kv: kv[0]), sections))
+        if key not in strings:
+            try:
+                p = _params(parameters)
+                strings[key] = (p, _string_damping(p, parameters, sections),
+                                StringModel.from_parameters(parameters, sections))
+            except ValueError:
+                strings[key] = None  # invalid: no point of this string has a linearisation
+        if strings[key] is None:
+            continue
+        p, damping, model = strings[key]
         try:
-            if key not in strings:
-                try:
-                    p = _params(parameters)
-                    strings[key] = (p, _string_damping(p, parameters, sections),
-                                    StringModel.from_parameters(parameters, sections))
-                except ValueError as e:
-                    strings[key] = e
-            string = strings[key]
-            if isinstance(string, ValueError):
-                raise string
-            p, damping, model = string
             op = _steady_rotation(p, partial(float, damping), omega, weight)
             model = model.with_(bit_damping=op.bit_damping)
         except ValueError:
