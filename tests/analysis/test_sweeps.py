@@ -169,6 +169,9 @@ def test_cli_map(tmp_path):
     r = subprocess.run(exe + ["map", str(path), "--out", str(tmp_path / "m"), "--serial", "--no-plot"],
                        capture_output=True, text=True)
     assert "0 computed, 6 already on disk" in r.stdout
+    # nothing was computed, so no executor ran (none is named)
+    assert " on serial" not in r.stdout and " on LocalCluster" not in r.stdout
+    assert json.loads((tmp_path / "m" / "summary.json").read_text())["executor"] == "nothing computed"
     bad = tmp_path / "bad.toml"
     bad.write_text(path.read_text().replace("values = [8.0, 10.0, 20.0]", "values = [8.0, 'x']"))
     r = subprocess.run(exe + ["map", str(bad), "--out", str(tmp_path / "b"), "--serial"], capture_output=True, text=True)

@@ -58,11 +58,13 @@ def run_map(args: argparse.Namespace) -> int:
                     linear_resolution=args.linear_resolution)
     summary = {"sweep": sweep.name, "points": len(sweep.points()), "computed": res.computed, "reused": res.reused,
                "failed": res.failed, "wall_time": res.wall_time, "files": res.files,
-               "executor": "serial" if args.serial else (args.scheduler or f"LocalCluster({args.workers})")}
+               "executor": ("nothing computed" if res.computed == 0 else "serial" if args.serial
+                            else (args.scheduler or f"LocalCluster({args.workers})"))}
     (Path(out) / "summary.json").write_text(json.dumps(summary, indent=1))
     if not args.quiet:
         print(f"{sweep.name}: {summary['points']} points ({res.computed} computed, {res.reused} already on disk, "
-              f"{res.failed} failed) in {res.wall_time:.1f} s on {summary['executor']}")
+              f"{res.failed} failed) in {res.wall_time:.1f} s"
+              + ("" if res.computed == 0 else f" on {summary['executor']}"))
         for k, v in res.files.items():
             print(f"  {k}: {v}")
         if res.failed:
