@@ -2,7 +2,7 @@
 
 The off-bottom case of examples/off_bottom_aarsnes_shor.toml (2,500 m, 70° inclination, side friction on
 every node, μ_d/μ_s = 0.5, ω_c = 0.5 rad/s), rotating at 40 RPM while the string is run in at 0.02 m/s, at
-about 250 and 2,500 torsional cells. Prints ns per node-update (wall time of ``Core.step(n)`` divided by
+about 250 and 2,500 torsional cells. Prints ns per node-update (CPU time of the stepping thread in ``Core.step(n)`` divided by
 n · (torsional + axial nodes), best of several repeats from the same state) and the real-time factor for:
 torsional only, axial with independent friction laws (side_friction.coupling 0), axial with the coupled law.
 
@@ -38,9 +38,9 @@ def measure(params, steps, repeats):
     for _ in range(repeats):
         trial = _core.Core(params)
         trial.set_state(start)
-        t = time.perf_counter()
+        t = time.thread_time()
         trial.step(steps)
-        best = min(best, time.perf_counter() - t)
+        best = min(best, time.thread_time() - t)
     return best / (steps * nodes) * 1e9, steps * core.dt / best, nodes
 
 

@@ -4,13 +4,16 @@ For the default string (variable-table defaults: 2,300 m pipe + 200 m BHA) at 10
 cells, with side friction active and the string sticking and slipping, this prints, measured in the
 same run:
 
-  * ns per cell-update of the C++ core (wall time of ``Core.step(n)`` / (n · cells), best of
+  * ns per cell-update of the C++ core (CPU time of the stepping thread in ``Core.step(n)`` / (n · cells), best of
     several repeats, each repeat started from the same state),
   * the real-time factor (simulated seconds per wall second),
   * the same for the NumPy reference (benchmarks/reference_numpy.py) and the ratio of the two.
 
 and, in the same run, the axial cases of benchmarks/bench_axial.py (ns per node-update, torsional + axial nodes)
 and the public ``simulate`` path against the bare core at 1,000 cells (benchmarks/bench_simulate.py).
+
+Times are the CPU time of the thread that steps (``time.thread_time``), best of the repeats: on a shared
+machine wall time also counts the time the process waits for a core.
 
 Targets reported against (not asserted): ≤ 0.35 ns per cell-update at 1,000 and 10,000 cells on one core,
 ≥ 30× the NumPy implementation at 1,000 cells; axial with independent friction ≤ 1 ns and with coupled
@@ -96,18 +99,18 @@ def bench_core(params, repeats, min_time):
     n = 1000
     while True:
         core.set_state(start)
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         core.step(n)
-        el = time.perf_counter() - t0
+        el = time.thread_time() - t0
         if el >= min_time:
             break
         n = int(n * max(2.0, 1.2 * min_time / max(el, 1e-6)))
     best = el
     for _ in range(repeats - 1):
         core.set_state(start)
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         core.step(n)
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.thread_time() - t0)
     # Stuck fraction over the timed window (untimed pass), to show that friction is exercised.
     core.set_state(start)
     fractions, bit_stuck = [], []
@@ -142,18 +145,18 @@ def bench_reference(params, repeats, min_time, n_warm, core_start_speed):
     n = 20
     while True:
         restore()
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         ref.step(n)
-        el = time.perf_counter() - t0
+        el = time.thread_time() - t0
         if el >= min_time:
             break
         n = int(n * max(2.0, 1.2 * min_time / max(el, 1e-6)))
     best = el
     for _ in range(repeats - 1):
         restore()
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         ref.step(n)
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.thread_time() - t0)
     return dict(steps=n, wall=best, ns_per_cell_update=best / (n * ref.N) * 1e9,
                 realtime_factor=n * ref.dt / best, warmup_speed_difference=agreement)
 

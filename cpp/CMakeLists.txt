@@ -20,7 +20,8 @@ add_library(drillstring_core STATIC
   src/torque_drag.cpp
   src/quantity.cpp
   src/limits.cpp
-  src/state_checks.cpp)
+  src/state_checks.cpp
+  src/cpu_features.cpp)
 target_include_directories(drillstring_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # The unit symbols of quantity.cpp ("5 in", "25 klbf"): generated from pint when the project is configured

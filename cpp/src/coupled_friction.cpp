@@ -43,7 +43,7 @@ CoupledNodeLaw node_law(const std::vector<double>& M, const std::vector<double>&
 // Three Newton steps on g(y) = M·y + f(s)·k·y/s − |R| for every node of [j0, j1), as in solve_coupled_node but
 // without its early exit, so the loop has no branches; the size of the last step goes to `step` (infinite
 // where the step left the bracket or the slope was not positive).
-DS_CLONES void smooth_newton(std::size_t j0, std::size_t j1, std::size_t stride, const double* __restrict M, const double* __restrict cs,
+DS_KERNEL void smooth_newton_kernel(std::size_t j0, std::size_t j1, std::size_t stride, const double* __restrict M, const double* __restrict cs,
                              const double* __restrict cd, const double* __restrict kk, const double* __restrict tr,
                              const double* __restrict drop, const double* __restrict R, const double* __restrict w,
                              const double* __restrict x_prev, double* __restrict y_out, double* __restrict step_out) {
@@ -76,6 +76,8 @@ DS_CLONES void smooth_newton(std::size_t j0, std::size_t j1, std::size_t stride,
         step_out[j] = step;
     }
 }
+DS_DISPATCHED(smooth_newton, (std::size_t j0, std::size_t j1, std::size_t stride, const double* M, const double* cs, const double* cd, const double* kk, const double* tr, const double* drop, const double* R, const double* w, const double* x_prev, double* y_out, double* step_out),
+              (j0, j1, stride, M, cs, cd, kk, tr, drop, R, w, x_prev, y_out, step_out))
 
 }  // namespace
 
@@ -300,15 +302,20 @@ void solve_coupled_nodes(const CoupledNodeLaw& law, std::size_t j0, std::size_t 
     }
 }
 
-void update_interior_coupled(const Grid& g, const FrictionCoupling& c, double* lattice, double* speed,
+void update_interior_coupled(const Grid& g, const FrictionCoupling& c, ParityArray& lattice, ParityArray& speed,
                              const CrossMotion* cross, CoupledScratch& scratch, std::int64_t n) {
     const std::size_t segs = g.segments, j0 = first_active(1, n);
     double* R = scratch.R.data();
-    for (std::size_t j = j0; j < segs; j += 2) R[j] = lattice[j - 1] - lattice[j];
-    solve_coupled_nodes(c.torsion_law, j0, segs, 2, cross, speed, scratch, speed);
-    solve_joints(c.torsion_law, c.torsion_joints, false, R, cross, speed, n, 0);
+    double* x = scratch.x.data();
     for (std::size_t j = j0; j < segs; j += 2) {
-        const double alpha = lattice[j - 1], beta = lattice[j], omega = speed[j];
+        R[j] = lattice[j - 1] - lattice[j];
+        x[j] = speed[j];
+    }
+    solve_coupled_nodes(c.torsion_law, j0, segs, 2, cross, x, scratch, x);
+    solve_joints(c.torsion_law, c.torsion_joints, false, R, cross, x, n, 0);
+    for (std::size_t j = j0; j < segs; j += 2) {
+        const double alpha = lattice[j - 1], beta = lattice[j], omega = x[j];
+        speed[j] = omega;
         lattice[j - 1] = alpha - 2.0 * g.seg_impedance[j - 1] * omega;
         lattice[j] = beta + 2.0 * g.seg_impedance[j] * omega;
     }

@@ -122,6 +122,7 @@ Grid build_grid(const Parameters& p) {
     g.node_viscous = lump_to_nodes(visc);
     if (!p.well.empty()) apply_well_friction(p, g);
     mark_uniform_friction(g);
+    split_node_friction(g);
     return g;
 }
 
@@ -132,6 +133,11 @@ void mark_uniform_friction(Grid& g) {
             span.uniform_friction &= g.node_static[j] == g.node_static[j - 1] &&
                                      g.node_dynamic[j] == g.node_dynamic[j - 1];
     }
+}
+
+void split_node_friction(Grid& g) {
+    g.lattice_static.assign(g.node_static);
+    g.lattice_dynamic.assign(g.node_dynamic);
 }
 
 }  // namespace drillstring

@@ -39,7 +39,7 @@ Simulator::Simulator(Parameters p, double start_time)
 }
 
 Simulator::Simulator(const Simulator& o)
-    : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_), waves_(o.waves_),
+    : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_), waves_(o.waves_), speed_(o.speed_),
       agrid_(o.agrid_), awaves_(o.awaves_), axial_shift_(o.axial_shift_), buoyed_weight_(o.buoyed_weight_),
       coupling_(o.coupling_), cross_on_axial_(o.cross_on_axial_), cross_on_torsion_(o.cross_on_torsion_),
       torsion_contact_(o.torsion_contact_), torsion_scratch_(o.torsion_scratch_), axial_scratch_(o.axial_scratch_),
@@ -65,8 +65,8 @@ void Simulator::reset(double start_time) {
     std::vector<double> c(n);
     for (std::size_t j = 0; j < n; ++j)  // rigid rotation, zero torque: α = ζΩ0, β = −ζΩ0
         c[j] = (active_at(j, 0) ? 1.0 : -1.0) * grid_.seg_impedance[j] * w0;
-    waves_.assign(std::move(c));
-    state_.speed.assign(grid_.nodes(), w0);
+    waves_.assign(c);
+    speed_.assign(grid_.nodes(), w0);
     if (axial()) {
         state_.axial = initial_axial_state(agrid_);
         awaves_.assign(state_.axial.down);  // at rest α = β = P
@@ -105,12 +105,12 @@ double Simulator::sent_down(std::size_t j) const {
     // Node j active at the last step: its α is still in segment j. Otherwise node j+1 was, and it turned that α
     // into β_out = α − 2ζ_j·ω_{j+1}.
     if (active_at(j, state_.step)) return waves_[j];
-    return waves_[j] + 2.0 * grid_.seg_impedance[j] * state_.speed[j + 1];
+    return waves_[j] + 2.0 * grid_.seg_impedance[j] * speed_[j + 1];
 }
 
 double Simulator::sent_up(std::size_t j) const {
     if (active_at(j, state_.step)) return waves_[j - 1];
-    return waves_[j - 1] - 2.0 * grid_.seg_impedance[j - 1] * state_.speed[j - 1];
+    return waves_[j - 1] - 2.0 * grid_.seg_impedance[j - 1] * speed_[j - 1];
 }
 
 double Simulator::interior_side_friction(std::size_t j) const {
@@ -119,7 +119,7 @@ double Simulator::interior_side_friction(std::size_t j) const {
     // node solve) has none.
     const std::int64_t last_update = active_at(j, state_.step) ? state_.step : state_.step - 1;
     if (last_update <= 0) return 0.0;
-    const double w = state_.speed[j];
+    const double w = speed_[j];
     const double above = sent_up(j) + grid_.seg_impedance[j - 1] * w;
     const double below = sent_down(j) - grid_.seg_impedance[j] * w;
     return above - below - grid_.node_viscous[j] * w;
@@ -127,7 +127,7 @@ double Simulator::interior_side_friction(std::size_t j) const {
 
 void Simulator::torsion_as_cross(std::int64_t step) {
     const std::size_t n = grid_.segments;
-    const std::vector<double>& w = state_.speed;
+    const ParityArray& w = speed_;
     for (std::size_t j = 0; j <= n; ++j) torsion_contact_[j] = coupling_.torsion_radius[j] * w[j];
     // The share of its static capacity a torsional node's reaction takes, needed only where the rotation is
     // at rest; the ends recorded their reactions.
@@ -192,7 +192,7 @@ void Simulator::step_axial(std::int64_t step) {
         if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
             // φ_b at this update, predicted from its last one (the torsional bit node, active at the same steps,
             // is solved after this).
-            const double phi_end = state_.bit_angle + h * state_.speed.back();
+            const double phi_end = state_.bit_angle + h * speed_.back();
             delayed = delayed_position(a, phi_end, 2.0 * kPi / params_.bit_blades, h, bit_update_index(step));
         }
         const AxialBitResult bit = solve_axial_bit(params_, agrid_, c[n - 1], v_old, a.bit_position, delayed, h, contact);
@@ -227,14 +227,14 @@ EndNodeResult Simulator::solve_top_node(double beta_in, const CrossMotion* cross
     in.motor_torque = 0.5 * (state_.top_pending_motor_torque + state_.inputs.motor_torque);
     if (coupled_friction()) {
         const EndContact contact{cross ? cross : &cross_on_torsion_.front(), coupling_.torsion_radius.front()};
-        return solve_top(params_, grid_, in, beta_in, state_.speed.front(), state_.top_wave_torque, &contact);
+        return solve_top(params_, grid_, in, beta_in, speed_.front(), state_.top_wave_torque, &contact);
     }
-    return solve_top(params_, grid_, in, beta_in, state_.speed.front(), state_.top_wave_torque);
+    return solve_top(params_, grid_, in, beta_in, speed_.front(), state_.top_wave_torque);
 }
 
 EndNodeResult Simulator::solve_bit_node(double alpha_in, const CrossMotion* cross) const {
     const State& s = state_;
-    const double w_bit_old = s.speed.back();
+    const double w_bit_old = speed_.back();
     if (axial()) {
         const EndContact contact_data{coupled_friction() ? (cross ? cross : &cross_on_torsion_.back()) : nullptr,
                                       coupled_friction() ? coupling_.torsion_radius.back() : 0.0};
@@ -253,9 +253,9 @@ EndNodeResult Simulator::solve_bit_node(double alpha_in, const CrossMotion* cros
 // An end node's result becomes the state: its outgoing wave, speed, torques and angle.
 void Simulator::commit_top(const EndNodeResult& top) {
     State& s = state_;
-    const double w_old = s.speed.front();
-    waves_.data()[0] = top.outgoing;
-    s.speed.front() = top.omega;
+    const double w_old = speed_.front();
+    waves_[0] = top.outgoing;
+    speed_.front() = top.omega;
     s.top_wave_torque = top.wave_torque;
     s.top_torque = top.torque;
     s.top_side_friction = top.side_friction;
@@ -264,9 +264,9 @@ void Simulator::commit_top(const EndNodeResult& top) {
 
 void Simulator::commit_bit(const EndNodeResult& bit) {
     State& s = state_;
-    const double w_old = s.speed.back();
-    waves_.data()[grid_.segments - 1] = bit.outgoing;
-    s.speed.back() = bit.omega;
+    const double w_old = speed_.back();
+    waves_[grid_.segments - 1] = bit.outgoing;
+    speed_.back() = bit.omega;
     s.bit_wave_torque = bit.wave_torque;
     s.bit_torque = bit.torque;
     s.bit_side_friction = bit.side_friction;
@@ -274,7 +274,7 @@ void Simulator::commit_bit(const EndNodeResult& bit) {
 }
 
 void Simulator::step_ends(bool top, bool bit) {
-    const double* c = waves_.data();
+    const ParityArray& c = waves_;
     if (top)
         commit_top(solve_top_node(c[0]));
     else
@@ -310,10 +310,9 @@ void Simulator::step() {
     step_ends(top, bit);
     // Interior: transport + node solve with side friction (wave.hpp, or coupled_friction.hpp).
     if (coupled_friction())
-        update_interior_coupled(grid_, coupling_, waves_.data(), s.speed.data(), cross_on_torsion_.data(),
-                                torsion_scratch_, n);
+        update_interior_coupled(grid_, coupling_, waves_, speed_, cross_on_torsion_.data(), torsion_scratch_, n);
     else
-        update_interior(grid_, waves_.data(), s.speed.data(), params_.side_friction_transition_speed, stick_band(), n);
+        update_interior(grid_, waves_, speed_, params_.side_friction_transition_speed, stick_band(), n);
     s.step = n;
     if (bit && axial() && params_.bit_model == static_cast<int>(BitModel::Regenerative)) record_history();
     check_finite_ends();
@@ -328,8 +327,8 @@ void Simulator::step_pair() {
     const std::size_t segs = grid_.segments;
     const double wc = params_.side_friction_transition_speed;
     const bool band = stick_band();
-    double* speed = state_.speed.data();
-    double* c = waves_.data();
+    ParityArray& speed = speed_;
+    ParityArray& c = waves_;
     const std::int64_t n0 = state_.step + 1, n1 = n0 + 1;
     const bool top0 = active_at(0, n0), bit0 = active_at(segs, n0);
     step_ends(top0, bit0);
@@ -405,7 +404,7 @@ Outputs Simulator::outputs(const OutputSums& sums) const {
     const double h = grid_.update_interval();
     auto ahead = [&](double value_now, double value_ahead) { return 0.5 * (value_now + value_ahead); };
     double top_friction = s.top_side_friction, bit_friction = s.bit_side_friction;
-    o.topdrive_speed = s.speed.front();
+    o.topdrive_speed = speed_.front();
     o.topdrive_torque = s.top_torque;
     o.topdrive_angle = s.top_angle;
     if (started && !active_at(0, s.step)) {
@@ -413,20 +412,20 @@ Outputs Simulator::outputs(const OutputSums& sums) const {
         // not part of it).
         const CrossMotion cross = coupled_friction() ? axial_cross_at(0) : CrossMotion{};
         const EndNodeResult r = solve_top_node(waves_[0], &cross);
-        o.topdrive_speed = ahead(s.speed.front(), r.omega);
+        o.topdrive_speed = ahead(speed_.front(), r.omega);
         o.topdrive_torque = ahead(s.top_torque, r.torque);
-        o.topdrive_angle = s.top_angle + 0.25 * h * (s.speed.front() + r.omega);
+        o.topdrive_angle = s.top_angle + 0.25 * h * (speed_.front() + r.omega);
         top_friction = ahead(top_friction, r.side_friction);
     }
-    o.bit_speed = s.speed.back();
+    o.bit_speed = speed_.back();
     o.bit_torque = s.bit_torque;
     o.bit_angle = s.bit_angle;
     if (started && !active_at(n, s.step)) {
         const CrossMotion cross = coupled_friction() ? axial_cross_at(n) : CrossMotion{};
         const EndNodeResult r = solve_bit_node(waves_[n - 1], &cross);
-        o.bit_speed = ahead(s.speed.back(), r.omega);
+        o.bit_speed = ahead(speed_.back(), r.omega);
         o.bit_torque = ahead(s.bit_torque, r.torque);
-        o.bit_angle = s.bit_angle + 0.25 * h * (s.speed.back() + r.omega);
+        o.bit_angle = s.bit_angle + 0.25 * h * (speed_.back() + r.omega);
         bit_friction = ahead(bit_friction, r.side_friction);
     }
     o.string_twist = o.topdrive_angle - o.bit_angle;
@@ -434,11 +433,11 @@ Outputs Simulator::outputs(const OutputSums& sums) const {
     // Side friction: interior nodes carry the torque imbalance across them (C_d·sgn ω when sliding, the
     // holding reaction when stuck); the end nodes' reactions were recorded by their solves.
     double friction = top_friction + bit_friction, energy = 0.0;
-    std::size_t stuck = (s.speed.front() == 0.0) + (s.speed.back() == 0.0);
+    std::size_t stuck = (speed_.front() == 0.0) + (speed_.back() == 0.0);
     if (sums.side_friction_torque)
         for (std::size_t j = 1; j < n; ++j) friction += interior_side_friction(j);
     if (sums.string_stuck_fraction)
-        for (std::size_t j = 1; j < n; ++j) stuck += (s.speed[j] == 0.0);
+        for (std::size_t j = 1; j < n; ++j) stuck += (speed_[j] == 0.0);
     // Each segment carries one lattice wave c, standing for the segment's energy over both steps between
     // updates of its end nodes: dt·c²/(2ζ) (rigid rotation: ½·ζ·dt·Ω², the segment's inertia ζ·dt).
     if (sums.string_energy)
@@ -453,8 +452,8 @@ Outputs Simulator::outputs(const OutputSums& sums) const {
         return 0.5 * inertia * v * v;
     };
     if (params_.topdrive_mode == static_cast<int>(TopDriveMode::MotorTorque))
-        energy += lumped(params_.topdrive_inertia, s.speed.front(), s.inputs.motor_torque - s.top_wave_torque);
-    energy += lumped(params_.bit_inertia, s.speed.back(), s.bit_wave_torque);
+        energy += lumped(params_.topdrive_inertia, speed_.front(), s.inputs.motor_torque - s.top_wave_torque);
+    energy += lumped(params_.bit_inertia, speed_.back(), s.bit_wave_torque);
     o.side_friction_torque = sums.side_friction_torque ? friction : 0.0;
     o.string_stuck_fraction = sums.string_stuck_fraction ? static_cast<double>(stuck) / static_cast<double>(n + 1) : 0.0;
     o.string_energy = sums.string_energy ? energy : 0.0;
@@ -484,10 +483,10 @@ Profile Simulator::profile() const {
     const std::size_t n = grid_.segments;
     Profile p;
     p.depth = grid_.node_depth;
-    p.speed = state_.speed;
+    p.speed = speed_.in_index_order();
     p.torque.resize(n + 1);
-    for (std::size_t j = 0; j < n; ++j) p.torque[j] = sent_down(j) - grid_.seg_impedance[j] * state_.speed[j];
-    p.torque[n] = sent_up(n) + grid_.seg_impedance[n - 1] * state_.speed[n];
+    for (std::size_t j = 0; j < n; ++j) p.torque[j] = sent_down(j) - grid_.seg_impedance[j] * speed_[j];
+    p.torque[n] = sent_up(n) + grid_.seg_impedance[n - 1] * speed_[n];
     p.torque[0] = state_.top_torque;
     return p;
 }
@@ -501,7 +500,8 @@ std::uint64_t Simulator::grid_key() const {
 
 State Simulator::state() const {
     State s = state_;
-    lattice_to_waves(waves_.values(), s.step, 0, s.down, s.up);
+    s.speed = speed_.in_index_order();
+    lattice_to_waves(waves_.in_index_order(), s.step, 0, s.down, s.up);
     if (axial()) lattice_to_waves(awaves_.values(), s.step, axial_shift_, s.axial.down, s.axial.up);
     return s;
 }
@@ -513,9 +513,11 @@ void Simulator::set_state(const State& s) {
     waves_to_lattice(s.down, s.up, s.step, 0, c);
     if (axial()) waves_to_lattice(a.down, a.up, s.step, axial_shift_, ca);
     state_ = s;
-    waves_.assign(std::move(c));
+    waves_.assign(c);
+    speed_.assign(s.speed);
     state_.down.clear();
     state_.up.clear();
+    state_.speed.clear();
     if (axial()) {
         awaves_.assign(std::move(ca));
         state_.axial.down.clear();
@@ -531,6 +533,7 @@ void Simulator::copy_state_from(const Simulator& other) {
         throw StateError("copy_state_from: the other simulator has a different grid");
     state_ = other.state_;  // its wave arrays are empty: the waves live in the lattice
     waves_ = other.waves_;
+    speed_ = other.speed_;
     awaves_ = other.awaves_;
     if (has_well()) refresh_well_friction();  // the capacities of this state, as set_state does
 }

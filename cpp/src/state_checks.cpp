@@ -105,8 +105,8 @@ void Simulator::check_state(const State& s) const {
 void Simulator::check_finite_ends() const {
     const State& s = state_;
     const std::pair<const char*, double> values[] = {
-        {"topdrive.speed", s.speed.front()}, {"topdrive.torque", s.top_torque}, {"topdrive.angle", s.top_angle},
-        {"bit.speed", s.speed.back()},       {"bit.torque", s.bit_torque},      {"bit.angle", s.bit_angle},
+        {"topdrive.speed", speed_.front()}, {"topdrive.torque", s.top_torque}, {"topdrive.angle", s.top_angle},
+        {"bit.speed", speed_.back()},       {"bit.torque", s.bit_torque},      {"bit.angle", s.bit_angle},
         {"the top side-friction torque", s.top_side_friction},
         {"the bit side-friction torque", s.bit_side_friction},
         {"hook.load", s.axial.hook_load},    {"bit.weight", s.axial.bit_weight}, {"bit.depth", s.axial.bit_position},

@@ -1,12 +1,13 @@
 #include "drillstring/wave.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "clones.hpp"
 #include "drillstring/friction.hpp"
 
 // The uniform-section loops are the hot path: branch-free (friction.hpp) and dispatched at run time
-// (clones.hpp). They visit every second node; node j owns the slots c[j−1], c[j] for the step.
+// (clones.hpp). Node j owns the slots c[j−1], c[j] for the step.
 
 namespace drillstring {
 
@@ -25,55 +26,88 @@ void waves_to_lattice(const std::vector<double>& down, const std::vector<double>
 
 namespace {
 
-// Active nodes j = j0, j0 + 2, ... < j1 with impedance z on both sides and per-node side friction.
-DS_CLONES void uniform_nodes(double* __restrict c, double* __restrict w, const double* __restrict cs,
-                             const double* __restrict cd, double z, double M, double omega_c, std::size_t j0,
-                             std::size_t j1) {
+// The kernels run over m active nodes of one section: node i reads α_in = a[i] (its slot j−1) and β_in = b[i]
+// (its slot j) and its previous speed w[i], and writes back β_out, α_out and its speed. On the parity storage
+// a, b and w are contiguous (wave.hpp), so the loops vectorise without shuffles.
+
+// Impedance z on both sides and per-node side friction cs, cd.
+DS_KERNEL void uniform_nodes_kernel(double* __restrict a, double* __restrict b, double* __restrict w,
+                                    const double* __restrict cs, const double* __restrict cd, double z, double M,
+                                    double omega_c, std::size_t m) {
     const double two_z = 2.0 * z;
-    for (std::size_t j = j0; j < j1; j += 2) {
-        const double alpha = c[j - 1], beta = c[j];
-        const CoulombConstants k = coulomb_constants(cs[j], cd[j], M, omega_c);
-        const double omega = coulomb_node_speed(alpha - beta, cs[j], cd[j], k, w[j]);
-        w[j] = omega;
-        c[j - 1] = alpha - two_z * omega;
-        c[j] = beta + two_z * omega;
+    for (std::size_t i = 0; i < m; ++i) {
+        const double alpha = a[i], beta = b[i];
+        const CoulombConstants k = coulomb_constants(cs[i], cd[i], M, omega_c);
+        const double omega = coulomb_node_speed(alpha - beta, cs[i], cd[i], k, w[i]);
+        w[i] = omega;
+        a[i] = alpha - two_z * omega;
+        b[i] = beta + two_z * omega;
     }
 }
+DS_DISPATCHED(uniform_nodes,
+              (double* a, double* b, double* w, const double* cs, const double* cd, double z, double M, double omega_c,
+               std::size_t m),
+              (a, b, w, cs, cd, z, M, omega_c, m))
 
-// The same with side friction uniform along the section (a constant inclination): the law's constants
-// are shared and the loop streams only the lattice waves and the speeds. `Band` selects the law with a
-// transition band (ω_c > 0); without it the loop is shorter.
-template <bool Band>
-DS_CLONES void uniform_nodes_const_friction(double* __restrict c, double* __restrict w, double cs, double cd, double z,
-                                            CoulombConstants k, std::size_t j0, std::size_t j1) {
+// Side friction uniform along the section (a constant inclination): the law's constants are shared and the loop
+// streams only the lattice waves and the speeds. With a transition band (ω_c > 0) the sliding threshold is C_s
+// whatever the previous speed (slide_on = C_s), so that speed is not read: coulomb_node_speed with the
+// threshold written as C_s, the same operations.
+DS_KERNEL void band_ramp_nodes_kernel(double* __restrict a, double* __restrict b, double* __restrict w, double cs,
+                                      double cd, double z, CoulombConstants k, std::size_t m) {
     const double two_z = 2.0 * z;
-    for (std::size_t j = j0; j < j1; j += 2) {
-        const double alpha = c[j - 1], beta = c[j];
-        const double omega = Band ? coulomb_node_speed(alpha - beta, cs, cd, k, w[j])
-                                  : coulomb_node_speed_no_band(alpha - beta, cs, cd, k, w[j]);
+    for (std::size_t i = 0; i < m; ++i) {
+        const double alpha = a[i], beta = b[i];
+        const double R = alpha - beta, r = std::abs(R);
+        const double u = r <= k.band_edge ? (r - cs) * k.inv_band : (r - cd) * k.inv_m;
+        const double omega = r > cs ? std::copysign(u, R) : 0.0;
         const double push = two_z * omega;
-        w[j] = omega;
-        c[j - 1] = alpha - push;
-        c[j] = beta + push;
+        w[i] = omega;
+        a[i] = alpha - push;
+        b[i] = beta + push;
     }
 }
+DS_DISPATCHED(band_ramp_nodes,
+              (double* a, double* b, double* w, double cs, double cd, double z, CoulombConstants k, std::size_t m),
+              (a, b, w, cs, cd, z, k, m))
 
-// The stick band (side_friction.model 1) on active nodes j0, j0 + 2, ... < j1 of one section.
-DS_CLONES void band_nodes(double* __restrict c, double* __restrict w, const double* __restrict cs,
-                          const double* __restrict cd, double z, double inv_m, double omega_c, std::size_t j0,
-                          std::size_t j1) {
+// The same without a transition band (ω_c = 0, classical Coulomb): the band branch is left out.
+DS_KERNEL void coulomb_nodes_kernel(double* __restrict a, double* __restrict b, double* __restrict w, double cs,
+                                    double cd, double z, CoulombConstants k, std::size_t m) {
     const double two_z = 2.0 * z;
-    for (std::size_t j = j0; j < j1; j += 2) {
-        const double alpha = c[j - 1], beta = c[j];
-        const double omega = band_node_speed(alpha - beta, cs[j], cd[j], inv_m, omega_c, w[j]);
-        w[j] = omega;
-        c[j - 1] = alpha - two_z * omega;
-        c[j] = beta + two_z * omega;
+    for (std::size_t i = 0; i < m; ++i) {
+        const double alpha = a[i], beta = b[i];
+        const double omega = coulomb_node_speed_no_band(alpha - beta, cs, cd, k, w[i]);
+        const double push = two_z * omega;
+        w[i] = omega;
+        a[i] = alpha - push;
+        b[i] = beta + push;
     }
 }
+DS_DISPATCHED(coulomb_nodes,
+              (double* a, double* b, double* w, double cs, double cd, double z, CoulombConstants k, std::size_t m),
+              (a, b, w, cs, cd, z, k, m))
+
+// The stick band (side_friction.model 1) with per-node side friction.
+DS_KERNEL void band_nodes_kernel(double* __restrict a, double* __restrict b, double* __restrict w,
+                                 const double* __restrict cs, const double* __restrict cd, double z, double inv_m,
+                                 double omega_c, std::size_t m) {
+    const double two_z = 2.0 * z;
+    for (std::size_t i = 0; i < m; ++i) {
+        const double alpha = a[i], beta = b[i];
+        const double omega = band_node_speed(alpha - beta, cs[i], cd[i], inv_m, omega_c, w[i]);
+        w[i] = omega;
+        a[i] = alpha - two_z * omega;
+        b[i] = beta + two_z * omega;
+    }
+}
+DS_DISPATCHED(band_nodes,
+              (double* a, double* b, double* w, const double* cs, const double* cd, double z, double inv_m,
+               double omega_c, std::size_t m),
+              (a, b, w, cs, cd, z, inv_m, omega_c, m))
 
 // A section joint: impedance za above, zb below.
-void joint_node(const Grid& g, double* c, double* w, std::size_t j, double omega_c, bool stick_band) {
+void joint_node(const Grid& g, ParityArray& c, ParityArray& w, std::size_t j, double omega_c, bool stick_band) {
     const double za = g.seg_impedance[j - 1], zb = g.seg_impedance[j];
     const double alpha = c[j - 1], beta = c[j];
     const double cs = g.node_static[j], cd = g.node_dynamic[j];
@@ -85,10 +119,26 @@ void joint_node(const Grid& g, double* c, double* w, std::size_t j, double omega
     c[j] = beta + 2.0 * zb * omega;
 }
 
+// The streams of active nodes j0, j0 + 2, ... (j0 ≥ 1) on the parity storage: node j = 2k has its slot j−1 at
+// odd[k−1] and j at even[k]; node j = 2k + 1 has them at even[k] and odd[k]. Its speed and capacities are at
+// index k of the half of its own parity.
+struct NodeStreams {
+    double *a, *b, *w;
+    const double *cs, *cd;
+};
+
+NodeStreams streams_from(const Grid& g, ParityArray& c, ParityArray& speed, std::size_t j0) {
+    const unsigned p = j0 & 1u;
+    const std::size_t k0 = j0 >> 1;
+    double* a = p ? c.even() + k0 : c.odd() + k0 - 1;
+    double* b = p ? c.odd() + k0 : c.even() + k0;
+    return {a, b, speed.half(p) + k0, g.lattice_static.half(p) + k0, g.lattice_dynamic.half(p) + k0};
+}
+
 }  // namespace
 
-void update_interior_range(const Grid& g, double* c, double* speed, double omega_c, bool stick_band, std::int64_t n,
-                           std::size_t lo, std::size_t hi) {
+void update_interior_range(const Grid& g, ParityArray& c, ParityArray& speed, double omega_c, bool stick_band,
+                           std::int64_t n, std::size_t lo, std::size_t hi) {
     stick_band = stick_band && omega_c > 0.0;  // without a band: the classical Coulomb law of the ramp model
     for (std::size_t k = 0; k < g.sections.size(); ++k) {
         const SectionSpan& s = g.sections[k];
@@ -98,18 +148,20 @@ void update_interior_range(const Grid& g, double* c, double* speed, double omega
         const std::size_t j0 = first_active(std::max(lo, s.first_segment + 1), n);
         const std::size_t j1 = std::min(hi, s.first_segment + s.cells);
         if (j0 >= j1) continue;
+        const std::size_t m = (j1 - j0 + 1) / 2;  // active nodes j0, j0 + 2, ... < j1
+        const NodeStreams at = streams_from(g, c, speed, j0);
         const double M = 2.0 * s.impedance + g.node_viscous[s.first_segment + 1];
         if (stick_band) {
-            band_nodes(c, speed, g.node_static.data(), g.node_dynamic.data(), s.impedance, 1.0 / M, omega_c, j0, j1);
+            band_nodes(at.a, at.b, at.w, at.cs, at.cd, s.impedance, 1.0 / M, omega_c, m);
         } else if (s.uniform_friction) {
             const double cs = g.node_static[s.first_segment + 1], cd = g.node_dynamic[s.first_segment + 1];
             const CoulombConstants law = coulomb_constants(cs, cd, M, omega_c);
             if (omega_c > 0.0)
-                uniform_nodes_const_friction<true>(c, speed, cs, cd, s.impedance, law, j0, j1);
+                band_ramp_nodes(at.a, at.b, at.w, cs, cd, s.impedance, law, m);
             else
-                uniform_nodes_const_friction<false>(c, speed, cs, cd, s.impedance, law, j0, j1);
+                coulomb_nodes(at.a, at.b, at.w, cs, cd, s.impedance, law, m);
         } else {
-            uniform_nodes(c, speed, g.node_static.data(), g.node_dynamic.data(), s.impedance, M, omega_c, j0, j1);
+            uniform_nodes(at.a, at.b, at.w, at.cs, at.cd, s.impedance, M, omega_c, m);
         }
     }
 }

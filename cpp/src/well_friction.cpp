@@ -62,7 +62,7 @@ SegmentContact segment_contact(const Parameters& p, const std::vector<Span>& spa
 }
 
 // One square root per segment; branch-free so that it vectorises (clones.hpp).
-DS_CLONES void half_cells(std::size_t n, const double* __restrict a, const double* __restrict b,
+DS_KERNEL void half_cells_kernel(std::size_t n, const double* __restrict a, const double* __restrict b,
                           const double* __restrict c, const double* __restrict ratio, const double* __restrict tension,
                           double* __restrict hs, double* __restrict hd) {
     for (std::size_t j = 0; j < n; ++j) {
@@ -73,10 +73,12 @@ DS_CLONES void half_cells(std::size_t n, const double* __restrict a, const doubl
         hd[j] = ratio[j] * s;
     }
 }
+DS_DISPATCHED(half_cells, (std::size_t n, const double* a, const double* b, const double* c, const double* ratio, const double* tension, double* hs, double* hd),
+              (n, a, b, c, ratio, tension, hs, hd))
 
 // Segment k carries the wave the node active at the last step sent into it: α = P + ζv from node k (down), or
 // β = P − ζv from node k + 1 (up); node k was active iff k has the parity `odd_active` says. Branch-free.
-DS_CLONES void segment_tension(std::size_t segs, const double* __restrict z, const double* __restrict c,
+DS_KERNEL void segment_tension_kernel(std::size_t segs, const double* __restrict z, const double* __restrict c,
                                const double* __restrict v, unsigned odd_active, double* __restrict tension) {
     for (std::size_t k = 0; k < segs; ++k) {
         const bool from_above = ((k & 1u) == odd_active);
@@ -85,10 +87,12 @@ DS_CLONES void segment_tension(std::size_t segs, const double* __restrict z, con
         tension[k] = from_above ? from_top : from_bottom;
     }
 }
+DS_DISPATCHED(segment_tension, (std::size_t segs, const double* z, const double* c, const double* v, unsigned odd_active, double* tension),
+              (segs, z, c, v, odd_active, tension))
 
 // The node capacities from the half-cells: node j gets segment j−1's half (its part `above`) and segment j's;
 // with a coupled node law (law_cs non-null) also its copies of C_s, C_d and the fall (C_s − C_d)/(k·ω_c).
-DS_CLONES void lump_nodes(std::size_t segs, const double* __restrict hs, const double* __restrict hd,
+DS_KERNEL void lump_nodes_kernel(std::size_t segs, const double* __restrict hs, const double* __restrict hd,
                           double* __restrict ns, double* __restrict nd, double* __restrict as, double* __restrict ad) {
     for (std::size_t j = 1; j < segs; ++j) {
         ns[j] = hs[j - 1] + hs[j];
@@ -97,10 +101,12 @@ DS_CLONES void lump_nodes(std::size_t segs, const double* __restrict hs, const d
         ad[j] = hd[j - 1];
     }
 }
+DS_DISPATCHED(lump_nodes, (std::size_t segs, const double* hs, const double* hd, double* ns, double* nd, double* as, double* ad),
+              (segs, hs, hd, ns, nd, as, ad))
 
 // c_s, c_d and drop of a coupled node law from the node capacities; inv_v the inverse transition contact
 // speed 1/(k·ω_c) per node (0 without a band).
-DS_CLONES void refresh_law(std::size_t n, const double* __restrict cs, const double* __restrict cd,
+DS_KERNEL void refresh_law_kernel(std::size_t n, const double* __restrict cs, const double* __restrict cd,
                            const double* __restrict inv_v, double* __restrict law_cs, double* __restrict law_cd,
                            double* __restrict drop) {
     for (std::size_t j = 0; j < n; ++j) {
@@ -109,6 +115,8 @@ DS_CLONES void refresh_law(std::size_t n, const double* __restrict cs, const dou
         drop[j] = (cs[j] - cd[j]) * inv_v[j];
     }
 }
+DS_DISPATCHED(refresh_law, (std::size_t n, const double* cs, const double* cd, const double* inv_v, double* law_cs, double* law_cd, double* drop),
+              (n, cs, cd, inv_v, law_cs, law_cd, drop))
 
 std::vector<double> inverse_contact_speed(const CoupledNodeLaw& law) {
     std::vector<double> inv(law.k.size(), 0.0);
@@ -236,10 +244,12 @@ WellFriction build_well_friction(const Parameters& p, const Grid& g, const Axial
 
 namespace {
 
-DS_CLONES void interpolate(std::size_t n, const std::size_t* __restrict lower, const std::size_t* __restrict upper,
+DS_KERNEL void interpolate_kernel(std::size_t n, const std::size_t* __restrict lower, const std::size_t* __restrict upper,
                            const double* __restrict weight, const double* __restrict x, double* __restrict out) {
     for (std::size_t j = 0; j < n; ++j) out[j] = (1.0 - weight[j]) * x[lower[j]] + weight[j] * x[upper[j]];
 }
+DS_DISPATCHED(interpolate, (std::size_t n, const std::size_t* lower, const std::size_t* upper, const double* weight, const double* x, double* out),
+              (n, lower, upper, weight, x, out))
 
 }  // namespace
 
@@ -272,6 +282,7 @@ void refresh(const SegmentContact& c, const std::vector<double>& tension, WellFr
 void refresh_torsion_capacities(WellFriction& w, Grid& g, FrictionCoupling* coupling) {
     refresh(w.torsion, w.torsion_tension, w, g, coupling ? &coupling->torsion_law : nullptr,
             &w.torsion_inv_contact_speed, coupling ? &coupling->torsion_joints : nullptr);
+    split_node_friction(g);
 }
 
 void refresh_axial_capacities(WellFriction& w, AxialGrid& a, FrictionCoupling* coupling) {

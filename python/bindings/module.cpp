@@ -16,6 +16,7 @@
 
 #include "drillstring/boundary.hpp"
 #include "drillstring/case_keys.hpp"
+#include "drillstring/cpu_features.hpp"
 #include "drillstring/errors.hpp"
 #include "drillstring/modes.hpp"
 #include "drillstring/quantity.hpp"
@@ -542,6 +543,10 @@ PYBIND11_MODULE(_core, m) {
         "Solve (M + c_b)·ω + Q_bit(ω) = R for the bit law of `parameters` (bit.model) at this weight on bit: "
         "(ω, bit torque). The node the reduced models use.");
     m.def("state_format_version", []() { return kStateFormatVersion; });
+    m.def(
+        "vector_isa", []() { return std::string(isa_name(selected_isa())); },
+        "The instruction set the core's hot loops run with: 'avx512', 'avx2' or 'portable' (the best this CPU "
+        "supports, or lower when the environment variable DRILLSTRING_ISA asks for it).");
     // The C++ quantity reader of the FMU's case.file (drillstring/quantity.hpp), for the tests that hold it
     // to pint and to drillstring.units.
     m.def(

@@ -94,9 +94,9 @@ void solve_joints(const CoupledNodeLaw& law, const std::vector<JointContact>& jo
 
 // Working arrays of the batch solve (one per grid, sized to its nodes; rewritten every step, not state).
 struct CoupledScratch {
-    std::vector<double> R, w, y, step;
+    std::vector<double> R, w, y, step, x;  // x: the torsional speeds in index order (the grid keeps them by parity)
     void resize(std::size_t nodes) {
-        for (auto* v : {&R, &w, &y, &step}) v->assign(nodes, 0.0);
+        for (auto* v : {&R, &w, &y, &step, &x}) v->assign(nodes, 0.0);
     }
 };
 
@@ -152,7 +152,7 @@ inline double capacity_share(double reaction, double c_s) {
 
 // The torsional interior nodes active at step n with the coupled law, in place on the lattice waves c
 // (wave.hpp): `cross` per torsional node (0..N).
-void update_interior_coupled(const Grid& g, const FrictionCoupling& c, double* lattice, double* speed,
+void update_interior_coupled(const Grid& g, const FrictionCoupling& c, ParityArray& lattice, ParityArray& speed,
                              const CrossMotion* cross, CoupledScratch& scratch, std::int64_t n);
 
 }  // namespace drillstring

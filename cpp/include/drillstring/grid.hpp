@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "parameters.hpp"
+#include "parity_array.hpp"
 
 namespace drillstring {
 
@@ -34,6 +35,9 @@ struct Grid {
     std::vector<double> node_depth, node_static, node_dynamic, node_viscous;
     // The part of C_s, C_d that comes from the half-cell above the node (segment j−1); the rest is from below.
     std::vector<double> node_static_above, node_dynamic_above;
+    // node_static and node_dynamic in the parity storage of the interior kernels (wave.hpp), kept equal to them
+    // by split_node_friction.
+    ParityArray lattice_static, lattice_dynamic;
 
     std::size_t nodes() const { return segments + 1; }
     // Time between two updates of a node: on the diamond lattice each node is active every second step.
@@ -48,6 +52,8 @@ Grid build_grid(const Parameters& p);
 // Sets each section's uniform_friction from the node capacities (again whenever they change: a well's
 // capacities follow the tension, well_friction.hpp).
 void mark_uniform_friction(Grid& g);
+// lattice_static/lattice_dynamic from node_static/node_dynamic (again whenever those change).
+void split_node_friction(Grid& g);
 
 // Per-segment totals lumped onto the nodes, half of each segment to either end: node j gets
 // ½q_{j−1} + ½q_j. `above`, if given, receives each node's part from the segment above it (½q_{j−1}).

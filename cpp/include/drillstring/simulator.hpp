@@ -101,8 +101,9 @@ private:
     Parameters params_;
     Grid grid_;
     std::unique_ptr<BitLaw> bit_law_;
-    State state_;      // everything but the waves, which live in waves_
-    LatticeWaves waves_;  // the lattice wave per segment (wave.hpp), updated in place
+    State state_;      // everything but the torsional waves and speeds, which live in waves_ and speed_
+    ParityArray waves_;   // the lattice wave per segment (wave.hpp), updated in place, by parity
+    ParityArray speed_;   // ω per node, by parity
     AxialGrid agrid_;     // axial.enabled = 1: the axial characteristic grid (same dt)
     LatticeWaves awaves_;  // axial lattice waves
     // The axial lattice is shifted so that its bit node is active at the same steps as the torsional one

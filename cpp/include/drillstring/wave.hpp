@@ -7,16 +7,19 @@
 // (ζ_a + ζ_b + d_j)·ω + Q(ω) = α_in − β_in with the Coulomb inclusion (friction.hpp) and sends
 // α_out = β_in + 2ζ_b·ω down, β_out = α_in − 2ζ_a·ω up.
 //
-// Storage (LatticeWaves): at any step every segment carries exactly one wave, the one the active node at
-// either end just sent into it: c[j] is α if node j was active at the last step, β if node j+1 was. Node j
-// reads α_in = c[j−1] and β_in = c[j] and writes β_out into c[j−1] and α_out into c[j]: in place, and the
-// nodes of one step touch disjoint pairs of slots.
+// Storage: at any step every segment carries exactly one wave, the one the active node at either end just sent
+// into it: c[j] is α if node j was active at the last step, β if node j+1 was. Node j reads α_in = c[j−1] and
+// β_in = c[j] and writes β_out into c[j−1] and α_out into c[j]: in place, and the nodes of one step touch
+// disjoint pairs of slots. The torsional grid keeps c and the node speeds by parity (parity_array.hpp), so the
+// slots j−1 of one step's nodes are consecutive in one half and the slots j in the other; the axial grid keeps
+// them in index order (LatticeWaves).
 #pragma once
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "grid.hpp"
+#include "parity_array.hpp"
 
 namespace drillstring {
 
@@ -51,9 +54,10 @@ void waves_to_lattice(const std::vector<double>& down, const std::vector<double>
 // Updates the active interior nodes of step `n` (the step being made) among [j0, j1) (1 ≤ j0, j1 ≤ N) in place.
 // Nodes of one step are independent, so a step may be done in pieces, in any order of pieces.
 // `stick_band`: side_friction.model 1 (friction.hpp), else the ramp law.
-void update_interior_range(const Grid& g, double* c, double* speed, double omega_c, bool stick_band, std::int64_t n,
-                           std::size_t j0, std::size_t j1);
-inline void update_interior(const Grid& g, double* c, double* speed, double omega_c, bool stick_band, std::int64_t n) {
+void update_interior_range(const Grid& g, ParityArray& c, ParityArray& speed, double omega_c, bool stick_band,
+                           std::int64_t n, std::size_t j0, std::size_t j1);
+inline void update_interior(const Grid& g, ParityArray& c, ParityArray& speed, double omega_c, bool stick_band,
+                            std::int64_t n) {
     update_interior_range(g, c, speed, omega_c, stick_band, n, 1, g.segments);
 }
 
