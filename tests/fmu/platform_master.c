@@ -7,9 +7,10 @@
  * Doubles on the command line may be given as their bits in 16 hex digits (exact everywhere).
  *
  *   master 2|3 LIBRARY TOKEN STEP NSTEPS --out VR,VR,... [--real VR=X]... [--int VR=N]...
- *          [--load FILE --start T] [--save FILE]
+ *          [--load FILE --start T] [--save FILE] [--log]
  *
- * Exit status 0 when every call returned OK, 1 otherwise (the FMU's log goes to stderr). */
+ * --log instantiates with logging on. Exit status 0 when every call returned OK, 1 otherwise (the FMU's log
+ * goes to stderr). */
 #define __USE_MINGW_ANSI_STDIO 1
 #include <stdarg.h>
 #include <stdint.h>
@@ -51,6 +52,7 @@ struct Options {
     const char* load;
     double start;
     const char* save;
+    int log;
 };
 
 static Library g_lib;
@@ -142,7 +144,7 @@ static int run2(const struct Options* o) {
     fmi2FreeInstanceTYPE* free_instance = (fmi2FreeInstanceTYPE*)need("fmi2FreeInstance");
 
     fmi2CallbackFunctions callbacks = {logger2, calloc, free, NULL, NULL};
-    fmi2Component c = instantiate("master", fmi2CoSimulation, o->token, NULL, &callbacks, fmi2False, fmi2False);
+    fmi2Component c = instantiate("master", fmi2CoSimulation, o->token, NULL, &callbacks, fmi2False, o->log ? fmi2True : fmi2False);
     if (!c) fail("fmi2Instantiate");
     for (int i = 0; i < o->n_real; ++i)
         if (set_real(c, &o->real_vr[i], 1, &o->real_value[i]) != fmi2OK) fail("fmi2SetReal");
@@ -203,7 +205,7 @@ static int run3(const struct Options* o) {
     fmi3TerminateTYPE* terminate = (fmi3TerminateTYPE*)need("fmi3Terminate");
     fmi3FreeInstanceTYPE* free_instance = (fmi3FreeInstanceTYPE*)need("fmi3FreeInstance");
 
-    fmi3Instance c = instantiate("master", o->token, NULL, fmi3False, fmi3False, fmi3False, fmi3False, NULL, 0,
+    fmi3Instance c = instantiate("master", o->token, NULL, fmi3False, o->log ? fmi3True : fmi3False, fmi3False, fmi3False, NULL, 0,
                                  NULL, logger3, NULL);
     if (!c) fail("fmi3InstantiateCoSimulation");
     for (int i = 0; i < o->n_real; ++i)
@@ -261,6 +263,10 @@ int main(int argc, char** argv) {
     o.step = parse_double(argv[4]);
     o.steps = strtol(argv[5], NULL, 10);
     for (int i = 6; i < argc; ++i) {
+        if (strcmp(argv[i], "--log") == 0) {
+            o.log = 1;
+            continue;
+        }
         if (i + 1 >= argc) return usage();
         const char* a = argv[i];
         char* v = argv[++i];

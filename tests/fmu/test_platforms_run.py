@@ -17,6 +17,7 @@ process with a timeout, so a stall fails, never hangs."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 
 import numpy as np
@@ -116,6 +117,45 @@ def test_every_other_model_runs_on_every_platform(model, platform, masters, wine
         linux = run_on("x86_64-linux", masters, wine_env, fmu, 0.01, 200, inputs, fmu.outputs)
         other = run_on(platform, masters, wine_env, fmu, 0.01, 200, inputs, fmu.outputs)
         assert max_relative_difference(other, linux) <= RELATIVE_TOLERANCE
+
+
+# The x86-64 binaries choose their vector path at run time (cpp/src/clones.hpp: function pointers picked from
+# the CPU's features, in every binary format, zig's and mingw's builds included); DRILLSTRING_ISA asks for a
+# lower one. Every path gives the same bits, and the FMU's log says which one ran.
+ISA_ORDER = ("portable", "avx2", "avx512")
+
+
+def machine_isa():
+    flags = set()
+    with open("/proc/cpuinfo") as info:
+        for line in info:
+            if line.startswith("flags"):
+                flags = set(line.split(":", 1)[1].split())
+                break
+    return "avx512" if "avx512f" in flags else "avx2" if "avx2" in flags else "portable"
+
+
+@pytest.mark.parametrize("platform", ("x86_64-linux", "x86_64-windows"))
+@pytest.mark.parametrize("version", dfmu.FMI_VERSIONS)
+def test_x86_binaries_dispatch_to_the_best_vector_path_and_every_path_gives_the_same_bits(
+        version, platform, masters, wine_env, fmus):
+    values, outputs = SEED_002
+    fmu = fmus["DrillString", version]
+    best = machine_isa()
+    runs = {}
+    for isa in (None, *ISA_ORDER):
+        env = dict(wine_env if platform == "x86_64-windows" else os.environ)
+        env.pop("DRILLSTRING_ISA", None)
+        if isa is not None:
+            env["DRILLSTRING_ISA"] = isa
+        log = []
+        runs[isa] = run(masters[platform], platform, fmu, 0.01, 300, values, outputs, env=env, log=log)
+        chosen = [line.split("vector path: ", 1)[1].strip() for line in log if "vector path: " in line]
+        expected = best if isa is None else ISA_ORDER[min(ISA_ORDER.index(isa), ISA_ORDER.index(best))]
+        assert chosen == [expected], (isa, log[-5:])
+    assert np.ptp(runs[None][:, 1:], axis=0).min() > 0
+    for isa in ISA_ORDER:
+        assert np.array_equal(runs[isa], runs[None]), f"{platform}: the {isa} path differs from the default"
 
 
 # fmpy's remoting: a seed-002-like run (prescribed top-drive speed, velocity-weakening bit friction, a

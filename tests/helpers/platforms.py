@@ -120,8 +120,10 @@ class Unpacked:
 
 def run(master: Sequence[str], platform: str, fmu: Unpacked, step: float, steps: int,
         values: Dict[str, float], outputs: Sequence[str], *, env: Optional[Dict[str, str]] = None,
-        load: Optional[Path] = None, start: float = 0.0, save: Optional[Path] = None) -> np.ndarray:
-    """One run of ``fmu``'s ``platform`` binary by our master: rows of (time, outputs...) after each step."""
+        load: Optional[Path] = None, start: float = 0.0, save: Optional[Path] = None,
+        log: Optional[List[str]] = None) -> np.ndarray:
+    """One run of ``fmu``'s ``platform`` binary by our master: rows of (time, outputs...) after each step.
+    With ``log`` (a list) the FMU logs, and its messages are appended to it."""
     cmd = [*master, str(fmu.fmi), native_path(platform, fmu.binary(platform)), fmu.token, bits(step), str(steps),
            "--out", ",".join(str(fmu.vr[n]) for n in outputs)]
     for name, value in values.items():
@@ -133,7 +135,11 @@ def run(master: Sequence[str], platform: str, fmu: Unpacked, step: float, steps:
         cmd += ["--load", native_path(platform, load), "--start", bits(start)]
     if save is not None:
         cmd += ["--save", native_path(platform, save)]
+    if log is not None:
+        cmd += ["--log"]
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+    if log is not None:
+        log.extend(proc.stderr.splitlines())
     assert proc.returncode == 0, f"{platform} master failed ({proc.returncode}): {proc.stderr[-2000:]}"
     rows = [[from_bits(x) for x in line.split()] for line in proc.stdout.splitlines() if line.strip()]
     return np.array(rows)

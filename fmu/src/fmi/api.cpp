@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "drillstring/cpu_features.hpp"
 #include "fmi/call_guard.hpp"
 #include "models/selected_model.hpp"
 
@@ -86,7 +87,7 @@ void* instantiate(const Instantiation& r, LogSink sink,
                           "' is not a local file URI: a relative case.file cannot be resolved");
         inst->log(kLogEvents, Status::OK,
                   "instantiated (FMI " + std::to_string(r.fmi_version) + ".0 Co-Simulation), resources: " +
-                      (resources.empty() ? "(none)" : resources));
+                      (resources.empty() ? "(none)" : resources) + ", vector path: " + isa_name(selected_isa()));
         return inst.release();
     } catch (const std::exception& e) {
         return fail(e.what());
