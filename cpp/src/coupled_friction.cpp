@@ -76,7 +76,9 @@ DS_KERNEL void smooth_newton_kernel(std::size_t j0, std::size_t j1, std::size_t 
         step_out[j] = step;
     }
 }
-DS_DISPATCHED(smooth_newton, (std::size_t j0, std::size_t j1, std::size_t stride, const double* M, const double* cs, const double* cd, const double* kk, const double* tr, const double* drop, const double* R, const double* w, const double* x_prev, double* y_out, double* step_out),
+DS_DISPATCHED(smooth_newton, (std::size_t j0, std::size_t j1, std::size_t stride, const double* M, const double* cs,
+               const double* cd, const double* kk, const double* tr, const double* drop, const double* R,
+               const double* w, const double* x_prev, double* y_out, double* step_out),
               (j0, j1, stride, M, cs, cd, kk, tr, drop, R, w, x_prev, y_out, step_out))
 
 }  // namespace

@@ -59,7 +59,8 @@ DS_KERNEL void band_ramp_nodes_kernel(double* __restrict a, double* __restrict b
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
         const double R = alpha - beta, r = std::abs(R);
-        const double u = r <= k.band_edge ? (r - cs) * k.inv_band : (r - cd) * k.inv_m;
+        const bool in_band = r <= k.band_edge;  // the operands chosen first: one subtraction and product, not two
+        const double u = (r - (in_band ? cs : cd)) * (in_band ? k.inv_band : k.inv_m);
         const double omega = r > cs ? std::copysign(u, R) : 0.0;
         const double push = two_z * omega;
         w[i] = omega;

@@ -73,7 +73,8 @@ DS_KERNEL void half_cells_kernel(std::size_t n, const double* __restrict a, cons
         hd[j] = ratio[j] * s;
     }
 }
-DS_DISPATCHED(half_cells, (std::size_t n, const double* a, const double* b, const double* c, const double* ratio, const double* tension, double* hs, double* hd),
+DS_DISPATCHED(half_cells, (std::size_t n, const double* a, const double* b, const double* c, const double* ratio,
+               const double* tension, double* hs, double* hd),
               (n, a, b, c, ratio, tension, hs, hd))
 
 // Segment k carries the wave the node active at the last step sent into it: α = P + ζv from node k (down), or
@@ -87,7 +88,8 @@ DS_KERNEL void segment_tension_kernel(std::size_t segs, const double* __restrict
         tension[k] = from_above ? from_top : from_bottom;
     }
 }
-DS_DISPATCHED(segment_tension, (std::size_t segs, const double* z, const double* c, const double* v, unsigned odd_active, double* tension),
+DS_DISPATCHED(segment_tension, (std::size_t segs, const double* z, const double* c, const double* v,
+               unsigned odd_active, double* tension),
               (segs, z, c, v, odd_active, tension))
 
 // The node capacities from the half-cells: node j gets segment j−1's half (its part `above`) and segment j's;
@@ -101,7 +103,8 @@ DS_KERNEL void lump_nodes_kernel(std::size_t segs, const double* __restrict hs, 
         ad[j] = hd[j - 1];
     }
 }
-DS_DISPATCHED(lump_nodes, (std::size_t segs, const double* hs, const double* hd, double* ns, double* nd, double* as, double* ad),
+DS_DISPATCHED(lump_nodes, (std::size_t segs, const double* hs, const double* hd, double* ns, double* nd, double* as,
+               double* ad),
               (segs, hs, hd, ns, nd, as, ad))
 
 // c_s, c_d and drop of a coupled node law from the node capacities; inv_v the inverse transition contact
@@ -115,7 +118,8 @@ DS_KERNEL void refresh_law_kernel(std::size_t n, const double* __restrict cs, co
         drop[j] = (cs[j] - cd[j]) * inv_v[j];
     }
 }
-DS_DISPATCHED(refresh_law, (std::size_t n, const double* cs, const double* cd, const double* inv_v, double* law_cs, double* law_cd, double* drop),
+DS_DISPATCHED(refresh_law, (std::size_t n, const double* cs, const double* cd, const double* inv_v, double* law_cs,
+               double* law_cd, double* drop),
               (n, cs, cd, inv_v, law_cs, law_cd, drop))
 
 std::vector<double> inverse_contact_speed(const CoupledNodeLaw& law) {
@@ -248,7 +252,8 @@ DS_KERNEL void interpolate_kernel(std::size_t n, const std::size_t* __restrict l
                            const double* __restrict weight, const double* __restrict x, double* __restrict out) {
     for (std::size_t j = 0; j < n; ++j) out[j] = (1.0 - weight[j]) * x[lower[j]] + weight[j] * x[upper[j]];
 }
-DS_DISPATCHED(interpolate, (std::size_t n, const std::size_t* lower, const std::size_t* upper, const double* weight, const double* x, double* out),
+DS_DISPATCHED(interpolate, (std::size_t n, const std::size_t* lower, const std::size_t* upper, const double* weight,
+               const double* x, double* out),
               (n, lower, upper, weight, x, out))
 
 }  // namespace
