@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "clones.hpp"
 #include "drillstring/coupled_friction.hpp"
 #include "drillstring/errors.hpp"
 #include "drillstring/friction.hpp"
@@ -153,6 +154,7 @@ AxialGrid build_axial_grid(const Parameters& p, double dt) {
     g.total_weight = 0.0;
     for (double w : g.node_weight) g.total_weight += w;
     if (!p.well.empty()) apply_well_friction(p, g);  // weights w_b·t_z and friction from the well
+    split_axial_nodes(g);
     return g;
 }
 
@@ -173,34 +175,127 @@ AxialState initial_axial_state(const AxialGrid& g) {
     return s;
 }
 
-void update_axial_interior(const AxialGrid& g, double* c, double* speed, double* reaction, std::int64_t n,
-                           unsigned shift, const AxialContact* contact) {
+namespace {
+
+// Interior node j of one step: α_in = c[j−1], β_in = c[j], R = α_in − β_in + W_j (its lumped weight). With side
+// friction (C_s > 0) the speed solves the Coulomb inclusion M·v + Q ∋ R (friction.hpp, no band), without it
+// v = R/M; the reaction is Q = R − M·v, and the node sends β_out = α_in − 2ζ_{j−1}·v up and α_out = β_in + 2ζ_j·v
+// down. Branch-free: where a node may be free (kAnyFree) both speeds are computed and one selected, the same
+// values as a branch. Node i of the kernel reads and writes a[i] (slot j−1), b[i] (slot j), its speed w[i] and
+// reaction q[i]; its constants are at index i of the other arrays (all contiguous on the parity storage).
+template <bool kAnyFree>
+static inline __attribute__((always_inline)) void axial_nodes_body(
+    double* __restrict a, double* __restrict b, double* __restrict w, double* __restrict q,
+    const double* __restrict weight, const double* __restrict cs, const double* __restrict cd,
+    const double* __restrict M, const double* __restrict inv_m, const double* __restrict two_za,
+    const double* __restrict two_zb, std::size_t m) {
+    for (std::size_t i = 0; i < m; ++i) {
+        const double alpha = a[i], beta = b[i];
+        const double R = alpha - beta + weight[i];
+        const double sliding = coulomb_node_speed(R, cs[i], cd[i], coulomb_constants_no_band(cs[i], cd[i], inv_m[i]), w[i]);
+        const double v = kAnyFree ? (cs[i] > 0.0 ? sliding : R / M[i]) : sliding;
+        w[i] = v;
+        q[i] = R - M[i] * v;
+        a[i] = alpha - two_za[i] * v;
+        b[i] = beta + two_zb[i] * v;
+    }
+}
+
+#define DS_AXIAL_PARAMS                                                                                          \
+    (double* a, double* b, double* w, double* q, const double* weight, const double* cs, const double* cd,       \
+     const double* M, const double* inv_m, const double* two_za, const double* two_zb, std::size_t m)
+#define DS_AXIAL_ARGS (a, b, w, q, weight, cs, cd, M, inv_m, two_za, two_zb, m)
+DS_KERNEL void axial_nodes_kernel DS_AXIAL_PARAMS { axial_nodes_body<true> DS_AXIAL_ARGS; }
+DS_KERNEL void axial_friction_nodes_kernel DS_AXIAL_PARAMS { axial_nodes_body<false> DS_AXIAL_ARGS; }
+DS_DISPATCHED(axial_nodes, DS_AXIAL_PARAMS, DS_AXIAL_ARGS)
+DS_DISPATCHED(axial_friction_nodes, DS_AXIAL_PARAMS, DS_AXIAL_ARGS)
+#undef DS_AXIAL_PARAMS
+#undef DS_AXIAL_ARGS
+
+// Independent partial sums (16 lanes, combined pairwise): no serial chain of additions, and the same
+// operations, so the same result, on every instruction set.
+DS_KERNEL void sum_values_kernel(const double* __restrict x, std::size_t n, double* __restrict out) {
+    constexpr std::size_t kLanes = 16;
+    double acc[kLanes] = {};
+    std::size_t i = 0;
+    for (; i + kLanes <= n; i += kLanes)
+        for (std::size_t k = 0; k < kLanes; ++k) acc[k] += x[i + k];
+    for (std::size_t k = 0; i < n; ++i, ++k) acc[k] += x[i];
+    for (std::size_t width = kLanes / 2; width > 0; width /= 2)
+        for (std::size_t k = 0; k < width; ++k) acc[k] += acc[k + width];
+    *out = acc[0];
+}
+DS_DISPATCHED(sum_values, (const double* x, std::size_t n, double* out), (x, n, out))
+
+}  // namespace
+
+double sum_half(const ParityArray& x, unsigned p) {
+    double s = 0.0;
+    sum_values(x.half(p), p ? x.size() / 2 : (x.size() + 1) / 2, &s);
+    return s;
+}
+
+void split_axial_friction(AxialGrid& g) {
+    g.lattice_static.assign(g.node_static);
+    g.lattice_dynamic.assign(g.node_dynamic);
+    g.free_interior_node = false;
+    for (std::size_t j = 1; j < g.segments; ++j) g.free_interior_node |= !(g.node_static[j] > 0.0);
+}
+
+void split_axial_nodes(AxialGrid& g) {
+    const std::size_t n = g.segments;
+    // The ends have their own solves (solve_axial_top, solve_axial_bit): their entries are not read.
+    std::vector<double> M(n + 1, 1.0), inv_m(n + 1, 1.0), two_za(n + 1, 0.0), two_zb(n + 1, 0.0);
+    for (std::size_t j = 1; j < n; ++j) {
+        const double za = g.seg_impedance[j - 1], zb = g.seg_impedance[j];
+        M[j] = za + zb + g.node_viscous[j];
+        inv_m[j] = 1.0 / M[j];
+        two_za[j] = 2.0 * za;
+        two_zb[j] = 2.0 * zb;
+    }
+    g.lattice_weight.assign(g.node_weight);
+    g.lattice_mass.assign(M);
+    g.lattice_inv_mass.assign(inv_m);
+    g.lattice_two_z_above.assign(two_za);
+    g.lattice_two_z_below.assign(two_zb);
+    g.lattice_seg_impedance.assign(g.seg_impedance);
+    split_axial_friction(g);
+}
+
+void update_axial_interior(const AxialGrid& g, ParityArray& c, ParityArray& speed, ParityArray& reaction,
+                           std::int64_t n, unsigned shift, const AxialContact* contact) {
     const std::size_t segs = g.segments, j0 = first_active(1, n, shift);
+    if (j0 >= segs) return;
     if (contact) {  // the coupled law, all active interior nodes in one batch (coupled_friction.hpp)
+        // Gathered into index order, as the batch solve takes them.
         double* R = contact->scratch->R.data();
-        for (std::size_t j = j0; j < segs; j += 2) R[j] = c[j - 1] - c[j] + g.node_weight[j];
-        solve_coupled_nodes(*contact->law, j0, segs, 2, contact->cross, speed, *contact->scratch, speed);
-        solve_joints(*contact->law, *contact->joints, true, R, contact->cross, speed, n, shift);
+        double* x = contact->scratch->x.data();
         for (std::size_t j = j0; j < segs; j += 2) {
-            const double alpha = c[j - 1], beta = c[j], vj = speed[j];
+            R[j] = c[j - 1] - c[j] + g.node_weight[j];
+            x[j] = speed[j];
+        }
+        solve_coupled_nodes(*contact->law, j0, segs, 2, contact->cross, x, *contact->scratch, x);
+        solve_joints(*contact->law, *contact->joints, true, R, contact->cross, x, n, shift);
+        for (std::size_t j = j0; j < segs; j += 2) {
+            const double alpha = c[j - 1], beta = c[j], vj = x[j];
+            speed[j] = vj;
             reaction[j] = R[j] - contact->law->M[j] * vj;
             c[j - 1] = alpha - 2.0 * g.seg_impedance[j - 1] * vj;
             c[j] = beta + 2.0 * g.seg_impedance[j] * vj;
         }
         return;
     }
-    for (std::size_t j = j0; j < segs; j += 2) {
-        const double za = g.seg_impedance[j - 1], zb = g.seg_impedance[j];
-        const double alpha = c[j - 1], beta = c[j];
-        const double cs = g.node_static[j], cd = g.node_dynamic[j];
-        const double M = za + zb + g.node_viscous[j];
-        const double R = alpha - beta + g.node_weight[j];
-        const double v = cs > 0.0 ? coulomb_node_speed(R, cs, cd, coulomb_constants(cs, cd, M, 0.0), speed[j]) : R / M;
-        speed[j] = v;
-        reaction[j] = R - M * v;
-        c[j - 1] = alpha - 2.0 * za * v;
-        c[j] = beta + 2.0 * zb * v;
-    }
+    // The streams of nodes j0, j0 + 2, ... on the parity storage (as wave.cpp): node j = 2k has its slot j−1 at
+    // odd[k−1] and j at even[k], node j = 2k + 1 at even[k] and odd[k]; its own values at index k of its half.
+    const unsigned p = j0 & 1u;
+    const std::size_t k0 = j0 >> 1, m = (segs - j0 + 1) / 2;
+    double* a = p ? c.even() + k0 : c.odd() + k0 - 1;
+    double* b = p ? c.odd() + k0 : c.even() + k0;
+    auto at = [&](const ParityArray& x) { return x.half(p) + k0; };
+    (g.free_interior_node ? axial_nodes : axial_friction_nodes)(
+        a, b, speed.half(p) + k0, reaction.half(p) + k0, at(g.lattice_weight), at(g.lattice_static),
+        at(g.lattice_dynamic), at(g.lattice_mass), at(g.lattice_inv_mass), at(g.lattice_two_z_above),
+        at(g.lattice_two_z_below), m);
 }
 
 AxialEndResult solve_axial_top(const Parameters& p, const AxialGrid& g, const Inputs& in, double beta_in,

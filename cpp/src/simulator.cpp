@@ -40,7 +40,8 @@ Simulator::Simulator(Parameters p, double start_time)
 
 Simulator::Simulator(const Simulator& o)
     : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_), waves_(o.waves_), speed_(o.speed_),
-      agrid_(o.agrid_), awaves_(o.awaves_), axial_shift_(o.axial_shift_), buoyed_weight_(o.buoyed_weight_),
+      agrid_(o.agrid_), awaves_(o.awaves_), aspeed_(o.aspeed_),
+      areaction_(o.areaction_), areaction_sum_(o.areaction_sum_), axial_shift_(o.axial_shift_), buoyed_weight_(o.buoyed_weight_),
       coupling_(o.coupling_), cross_on_axial_(o.cross_on_axial_), cross_on_torsion_(o.cross_on_torsion_),
       torsion_contact_(o.torsion_contact_), torsion_scratch_(o.torsion_scratch_), axial_scratch_(o.axial_scratch_),
       well_(o.well_), well_weight_on_bit_(o.well_weight_on_bit_) {}
@@ -70,8 +71,10 @@ void Simulator::reset(double start_time) {
     if (axial()) {
         state_.axial = initial_axial_state(agrid_);
         awaves_.assign(state_.axial.down);  // at rest α = β = P
-        state_.axial.down.clear();
-        state_.axial.up.clear();
+        aspeed_.assign(state_.axial.speed);
+        areaction_.assign(state_.axial.reaction);
+        resum_axial_reactions();
+        for (auto* v : {&state_.axial.down, &state_.axial.up, &state_.axial.speed, &state_.axial.reaction}) v->clear();
         if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
             state_.axial.history_angle.push_back(0.0);  // the flat bottom the bit starts on
             state_.axial.history_position.push_back(0.0);
@@ -88,7 +91,7 @@ double Simulator::static_weight_on_bit() const {
 void Simulator::refresh_well_friction() {
     FrictionCoupling* coupling = coupled_friction() ? &coupling_ : nullptr;
     if (axial()) {
-        axial_segment_tension(agrid_, awaves_.data(), state_.axial.speed.data(), state_.step, axial_shift_,
+        axial_segment_tension(agrid_, awaves_, aspeed_, state_.step, axial_shift_,
                               well_.axial_tension.data());
         refresh_axial_capacities(well_, agrid_, coupling);
         interpolate_torsion_tension(well_);
@@ -146,10 +149,10 @@ void Simulator::torsion_as_cross(std::int64_t step) {
 }
 
 CrossMotion Simulator::axial_cross_at(std::size_t j) const {
-    const std::vector<double>& v = state_.axial.speed;
-    auto share = [&](std::size_t k) { return capacity_share(state_.axial.reaction[k], agrid_.node_static[k]); };
+    const ParityArray& v = aspeed_;
+    auto share = [&](std::size_t k) { return capacity_share(areaction_[k], agrid_.node_static[k]); };
     const DepthSample& at = coupling_.axial_at_torsion[j];
-    CrossMotion c = cross_motion(sample_at(at, v.data()), 0.0);
+    CrossMotion c = cross_motion(sample_at(at, v), 0.0);
     if (c.speed == 0.0)  // the share matters only while the axial motion is at rest
         c.share = at.weight == 0.0 ? share(at.lower)
                                    : (1.0 - at.weight) * share(at.lower) + at.weight * share(at.lower + 1);
@@ -174,20 +177,20 @@ void Simulator::step_axial(std::int64_t step) {
         contact_data.radius = coupling_.axial_radius.data();
         contact = &contact_data;
     }
-    double* c = awaves_.data();
+    ParityArray& c = awaves_;
     // Each active end reads and writes only its own lattice slot (c[0], c[N−1]); the interior nodes of the
     // step do not touch it.
     if (top_on) {
-        const double v_old = a.speed.front();
+        const double v_old = aspeed_.front();
         const AxialEndResult top = solve_axial_top(params_, agrid_, state_.inputs, c[0], v_old, contact);
         c[0] = top.outgoing;
-        a.speed.front() = top.v;
-        a.reaction.front() = top.side_friction;
+        aspeed_.front() = top.v;
+        areaction_.front() = top.side_friction;
         a.top_position += 0.5 * h * (v_old + top.v);
         a.hook_load = top.force;
     }
     if (bit_on) {
-        const double v_old = a.speed.back();
+        const double v_old = aspeed_.back();
         DelayedPosition delayed{0.0, 0.0};
         if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
             // φ_b at this update, predicted from its last one (the torsional bit node, active at the same steps,
@@ -197,8 +200,8 @@ void Simulator::step_axial(std::int64_t step) {
         }
         const AxialBitResult bit = solve_axial_bit(params_, agrid_, c[n - 1], v_old, a.bit_position, delayed, h, contact);
         c[n - 1] = bit.end.outgoing;
-        a.speed.back() = bit.end.v;
-        a.reaction.back() = bit.end.side_friction;
+        aspeed_.back() = bit.end.v;
+        areaction_.back() = bit.end.side_friction;
         a.bit_position += 0.5 * h * (v_old + bit.end.v);
         if (params_.bit_model == static_cast<int>(BitModel::VelocityWeakening)) a.bit_position = std::min(a.bit_position, 0.0);
         a.bit_weight = bit.end.force;
@@ -207,11 +210,16 @@ void Simulator::step_axial(std::int64_t step) {
         a.contact_force = bit.end.contact;
         a.bit_torque_capacity = bit.torque_capacity;
     }
-    update_axial_interior(agrid_, c, a.speed.data(), a.reaction.data(), step, axial_shift_, contact);
-    double friction = 0.0;
-    for (double q : a.reaction) friction += q;
-    a.side_friction = friction;
+    update_axial_interior(agrid_, c, aspeed_, areaction_, step, axial_shift_, contact);
+    // Only the active parity's reactions changed (its ends too): its sum is taken again.
+    const unsigned active = active_at(0, step, axial_shift_) ? 0u : 1u;
+    areaction_sum_[active] = sum_half(areaction_, active);
+    a.side_friction = areaction_sum_[0] + areaction_sum_[1];
     if (contact) axial_as_cross(step);
+}
+
+void Simulator::resum_axial_reactions() {
+    for (unsigned p = 0; p < 2; ++p) areaction_sum_[p] = sum_half(areaction_, p);
 }
 
 void Simulator::set_inputs(const Inputs& in) {
@@ -462,7 +470,7 @@ Outputs Simulator::outputs(const OutputSums& sums) const {
         o.bit_weight = a.bit_weight;
         o.hook_load = a.hook_load;
         o.bit_depth_of_cut = a.depth_of_cut;
-        o.bit_rate_of_penetration = a.speed.back();
+        o.bit_rate_of_penetration = aspeed_.back();
         o.bit_depth = a.bit_position;
         o.bit_cutting_delay = a.cutting_delay;
         double e = 0.0;
@@ -502,7 +510,11 @@ State Simulator::state() const {
     State s = state_;
     s.speed = speed_.in_index_order();
     lattice_to_waves(waves_.in_index_order(), s.step, 0, s.down, s.up);
-    if (axial()) lattice_to_waves(awaves_.values(), s.step, axial_shift_, s.axial.down, s.axial.up);
+    if (axial()) {
+        lattice_to_waves(awaves_.in_index_order(), s.step, axial_shift_, s.axial.down, s.axial.up);
+        s.axial.speed = aspeed_.in_index_order();
+        s.axial.reaction = areaction_.in_index_order();
+    }
     return s;
 }
 
@@ -519,9 +531,11 @@ void Simulator::set_state(const State& s) {
     state_.up.clear();
     state_.speed.clear();
     if (axial()) {
-        awaves_.assign(std::move(ca));
-        state_.axial.down.clear();
-        state_.axial.up.clear();
+        awaves_.assign(ca);
+        aspeed_.assign(a.speed);
+        areaction_.assign(a.reaction);
+        resum_axial_reactions();
+        for (auto* v : {&state_.axial.down, &state_.axial.up, &state_.axial.speed, &state_.axial.reaction}) v->clear();
     }
     if (has_well()) refresh_well_friction();  // the capacities of the restored state
 }
@@ -535,6 +549,9 @@ void Simulator::copy_state_from(const Simulator& other) {
     waves_ = other.waves_;
     speed_ = other.speed_;
     awaves_ = other.awaves_;
+    aspeed_ = other.aspeed_;
+    areaction_ = other.areaction_;
+    areaction_sum_ = other.areaction_sum_;
     if (has_well()) refresh_well_friction();  // the capacities of this state, as set_state does
 }
 

@@ -77,18 +77,21 @@ DS_DISPATCHED(half_cells, (std::size_t n, const double* a, const double* b, cons
               (n, a, b, c, ratio, tension, hs, hd))
 
 // Segment k carries the wave the node active at the last step sent into it: α = P + ζv from node k (down), or
-// β = P − ζv from node k + 1 (up); node k was active iff k has the parity `odd_active` says. Branch-free.
-DS_KERNEL void segment_tension_kernel(std::size_t segs, const double* __restrict z, const double* __restrict c,
-                               const double* __restrict v, unsigned odd_active, double* __restrict tension) {
-    for (std::size_t k = 0; k < segs; ++k) {
-        const bool from_above = ((k & 1u) == odd_active);
-        const double from_top = z[k] * v[k] - c[k];
-        const double from_bottom = -(c[k] + z[k] * v[k + 1]);
-        tension[k] = from_above ? from_top : from_bottom;
-    }
+// β = P − ζv from node k + 1 (up). On the parity storage the segments of one parity are one stream, and so are
+// the speeds of the active nodes: node k of the segments sent from above, node k + 1 of those sent from below.
+// The tension is written in index order (stride 2 from the kernel's view: t points at the segment's slot).
+DS_KERNEL void tension_from_above_kernel(std::size_t m, const double* __restrict z, const double* __restrict c,
+                                         const double* __restrict v, double* __restrict t) {
+    for (std::size_t i = 0; i < m; ++i) t[2 * i] = z[i] * v[i] - c[i];
 }
-DS_DISPATCHED(segment_tension, (std::size_t segs, const double* z, const double* c, const double* v, unsigned odd_active, double* tension),
-              (segs, z, c, v, odd_active, tension))
+DS_DISPATCHED(tension_from_above, (std::size_t m, const double* z, const double* c, const double* v, double* t),
+              (m, z, c, v, t))
+DS_KERNEL void tension_from_below_kernel(std::size_t m, const double* __restrict z, const double* __restrict c,
+                                         const double* __restrict v, double* __restrict t) {
+    for (std::size_t i = 0; i < m; ++i) t[2 * i] = -(c[i] + z[i] * v[i]);
+}
+DS_DISPATCHED(tension_from_below, (std::size_t m, const double* z, const double* c, const double* v, double* t),
+              (m, z, c, v, t))
 
 // The node capacities from the half-cells: node j gets segment j−1's half (its part `above`) and segment j's;
 // with a coupled node law (law_cs non-null) also its copies of C_s, C_d and the fall (C_s − C_d)/(k·ω_c).
@@ -183,9 +186,19 @@ void static_tension(const SegmentContact& s, double weight_on_bit, double* tensi
     }
 }
 
-void axial_segment_tension(const AxialGrid& g, const double* c, const double* v, std::int64_t n, unsigned shift,
-                           double* tension) {
-    segment_tension(g.segments, g.seg_impedance.data(), c, v, active_at(0, n, shift) ? 0u : 1u, tension);
+void axial_segment_tension(const AxialGrid& g, const ParityArray& c, const ParityArray& v, std::int64_t n,
+                           unsigned shift, double* tension) {
+    const std::size_t segs = g.segments;
+    const unsigned p = active_at(0, n, shift) ? 0u : 1u;  // the parity of the nodes active at step n
+    for (unsigned q = 0; q < 2; ++q) {  // the segments 2i + q
+        const std::size_t m = q ? segs / 2 : (segs + 1) / 2;
+        const double* z = g.lattice_seg_impedance.half(q);
+        // From below: node 2i + q + 1 is at index i + q of its half.
+        if (q == p)
+            tension_from_above(m, z, c.half(q), v.half(p), tension + q);
+        else
+            tension_from_below(m, z, c.half(q), v.half(p) + q, tension + q);
+    }
 }
 
 void lump_half_cells(const std::vector<double>& hs, const std::vector<double>& hd, std::vector<double>& node_static,
@@ -288,6 +301,7 @@ void refresh_torsion_capacities(WellFriction& w, Grid& g, FrictionCoupling* coup
 void refresh_axial_capacities(WellFriction& w, AxialGrid& a, FrictionCoupling* coupling) {
     refresh(w.axial, w.axial_tension, w, a, coupling ? &coupling->axial_law : nullptr, &w.axial_inv_contact_speed,
             coupling ? &coupling->axial_joints : nullptr);
+    split_axial_friction(a);
 }
 
 }  // namespace drillstring

@@ -16,6 +16,7 @@
 #include "grid.hpp"
 #include "io_types.hpp"
 #include "parameters.hpp"
+#include "parity_array.hpp"
 
 namespace drillstring {
 
@@ -54,9 +55,19 @@ struct AxialGrid {
     std::vector<double> node_depth, node_weight, node_static, node_dynamic, node_viscous;
     std::vector<double> node_static_above, node_dynamic_above;  // the parts from the half-cell above the node
     double total_weight = 0.0;  // Σ W_j = buoyed weight of the string, N
+    // The interior kernel's per-node constants in the parity storage (parity_array.hpp): W_j, C_s, C_d,
+    // M_j = ζ_{j−1} + ζ_j + d_j, 1/M_j, 2ζ_{j−1} and 2ζ_j (0 where an end has no segment); and ζ per segment.
+    // Kept equal to the vectors above by split_axial_nodes (C_s, C_d by split_axial_friction, whenever a
+    // well's capacities change).
+    ParityArray lattice_weight, lattice_static, lattice_dynamic, lattice_mass, lattice_inv_mass, lattice_two_z_above,
+        lattice_two_z_below, lattice_seg_impedance;
+    bool free_interior_node = false;  // some interior node has no side friction (C_s ≤ 0): v = R/M there
 
     std::size_t nodes() const { return segments + 1; }
 };
+
+void split_axial_nodes(AxialGrid& g);
+void split_axial_friction(AxialGrid& g);
 
 // Built for the time step dt of the torsional grid. Throws ParameterError if too large.
 AxialGrid build_axial_grid(const Parameters& p, double dt);
@@ -66,6 +77,7 @@ struct AxialState {
     std::vector<double> down, up;  // α, β per segment, one of them 0 (the simulator keeps the lattice waves)
     std::vector<double> speed;     // v per node, m/s (downward positive), at each node's last update
     std::vector<double> reaction;  // side-friction reaction per node at its last update, N, upward
+    // (the simulator keeps speed and reaction by parity, like the lattice waves: these are empty there)
     double bit_position = 0.0;     // X_b, m, downward from the start position (the bottom of the hole at t0)
     double top_position = 0.0;     // m, block displacement, downward
     double hook_load = 0.0;        // N, tension the hook carries
@@ -88,9 +100,12 @@ struct AxialState {
 AxialState initial_axial_state(const AxialGrid& g);
 
 // The active interior nodes of step n (lattice shift `shift`) in place on the lattice waves c (wave.hpp); the
-// side-friction reaction of each updated node [N, upward] into reaction[j].
-void update_axial_interior(const AxialGrid& g, double* c, double* speed, double* reaction, std::int64_t n,
-                           unsigned shift, const AxialContact* contact = nullptr);
+// side-friction reaction of each updated node [N, upward] into reaction[j]. All three by parity.
+void update_axial_interior(const AxialGrid& g, ParityArray& c, ParityArray& speed, ParityArray& reaction,
+                           std::int64_t n, unsigned shift, const AxialContact* contact = nullptr);
+
+// Σ of the values of one parity (half p of x): a few independent partial sums, so not the serial order.
+double sum_half(const ParityArray& x, unsigned p);
 
 struct AxialEndResult {
     double v;          // new node velocity

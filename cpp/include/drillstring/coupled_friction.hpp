@@ -41,7 +41,9 @@ struct DepthSample {
     double weight;
 };
 
-inline double sample_at(const DepthSample& s, const double* x) {
+// x: a pointer or a ParityArray (index order either way).
+template <class Values>
+inline double sample_at(const DepthSample& s, const Values& x) {
     return s.weight == 0.0 ? x[s.lower] : (1.0 - s.weight) * x[s.lower] + s.weight * x[s.lower + 1];
 }
 

@@ -3,6 +3,7 @@
 //   → set_inputs / step / advance_to → outputs; state copy, serialise and restore at any time.
 // Deterministic: the same parameters, inputs and steps give bit-identical results.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -105,7 +106,13 @@ private:
     ParityArray waves_;   // the lattice wave per segment (wave.hpp), updated in place, by parity
     ParityArray speed_;   // ω per node, by parity
     AxialGrid agrid_;     // axial.enabled = 1: the axial characteristic grid (same dt)
-    LatticeWaves awaves_;  // axial lattice waves
+    ParityArray awaves_;     // axial lattice waves, by parity
+    ParityArray aspeed_;     // axial v per node, by parity (state_.axial.speed is empty)
+    ParityArray areaction_;  // axial side-friction reaction per node, by parity (state_.axial.reaction is empty)
+    // Σ areaction_ over each parity. A step changes only the nodes of one parity (the active ones, ends
+    // included), so the other half's sum is the one taken when it was last active.
+    std::array<double, 2> areaction_sum_{0.0, 0.0};
+    void resum_axial_reactions();
     // The axial lattice is shifted so that its bit node is active at the same steps as the torsional one
     // (the bit-rock law couples them there): axial node j is active at step n iff j + n + shift is even.
     unsigned axial_shift_ = 0;

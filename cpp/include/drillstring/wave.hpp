@@ -10,9 +10,8 @@
 // Storage: at any step every segment carries exactly one wave, the one the active node at either end just sent
 // into it: c[j] is α if node j was active at the last step, β if node j+1 was. Node j reads α_in = c[j−1] and
 // β_in = c[j] and writes β_out into c[j−1] and α_out into c[j]: in place, and the nodes of one step touch
-// disjoint pairs of slots. The torsional grid keeps c and the node speeds by parity (parity_array.hpp), so the
-// slots j−1 of one step's nodes are consecutive in one half and the slots j in the other; the axial grid keeps
-// them in index order (LatticeWaves).
+// disjoint pairs of slots. Both grids keep c and the node speeds by parity (parity_array.hpp), so the slots
+// j−1 of one step's nodes are consecutive in one half and the slots j in the other.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -27,20 +26,6 @@ namespace drillstring {
 inline bool active_at(std::size_t j, std::int64_t n, unsigned shift = 0) {
     return ((static_cast<std::uint64_t>(n) + j + shift) & 1u) == 0;
 }
-
-class LatticeWaves {
-public:
-    // The lattice wave per segment, as c[j] above.
-    void assign(std::vector<double> c) { c_ = std::move(c); }
-    std::size_t segments() const { return c_.size(); }
-    double operator[](std::size_t j) const { return c_[j]; }
-    double* data() { return c_.data(); }
-    const double* data() const { return c_.data(); }
-    const std::vector<double>& values() const { return c_; }
-
-private:
-    std::vector<double> c_;
-};
 
 // α and β per segment at step n: the lattice wave where it is of that kind, 0 where the segment carries the
 // other one (down[j] = c[j] iff node j is active at n, up[j] = c[j] iff node j+1 is).

@@ -59,8 +59,9 @@ void half_cell_capacities(const SegmentContact& s, const double* tension, double
 void static_tension(const SegmentContact& s, double weight_on_bit, double* tension);
 
 // The axial force as tension (−P) per axial segment at step n from the lattice waves c and the node speeds v.
-void axial_segment_tension(const AxialGrid& g, const double* c, const double* v, std::int64_t n, unsigned shift,
-                           double* tension);
+// c and v by parity (parity_array.hpp), the tension in index order.
+void axial_segment_tension(const AxialGrid& g, const ParityArray& c, const ParityArray& v, std::int64_t n,
+                           unsigned shift, double* tension);
 
 // The capacities of a grid's nodes from the half-cell capacities of its segments (node j: segment j−1's half,
 // the part `above`, plus segment j's): what build_grid / build_axial_grid lump from a constant law.
