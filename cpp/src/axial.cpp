@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
 
 #include "clones.hpp"
@@ -178,11 +180,26 @@ AxialState initial_axial_state(const AxialGrid& g) {
 namespace {
 
 // Interior node j of one step: α_in = c[j−1], β_in = c[j], R = α_in − β_in + W_j (its lumped weight). With side
-// friction (C_s > 0) the speed solves the Coulomb inclusion M·v + Q ∋ R (friction.hpp, no band), without it
-// v = R/M; the reaction is Q = R − M·v, and the node sends β_out = α_in − 2ζ_{j−1}·v up and α_out = β_in + 2ζ_j·v
-// down. Branch-free: where a node may be free (kAnyFree) both speeds are computed and one selected, the same
-// values as a branch. Node i of the kernel reads and writes a[i] (slot j−1), b[i] (slot j), its speed w[i] and
-// reaction q[i]; its constants are at index i of the other arrays (all contiguous on the parity storage).
+// friction (C_s > 0) the speed solves the Coulomb inclusion M·v + Q ∋ R, without it v = R/M; the reaction is
+// Q = R − M·v, and the node sends β_out = α_in − 2ζ_{j−1}·v up and α_out = β_in + 2ζ_j·v down. Node i of the
+// kernel reads and writes a[i] (slot j−1), b[i] (slot j), its speed w[i] and reaction q[i]; its constants are at
+// index i of the other arrays (all contiguous on the parity storage).
+//
+// The Coulomb speed is coulomb_node_speed(R, C_s, C_d, coulomb_constants(C_s, C_d, M, 0), v_prev) written out,
+// the same operations: every candidate is computed and the choices are bit-mask selects. A `?:` would let the
+// compiler move the arithmetic of one arm under a branch (it may not execute a trapping operation that the
+// source executes conditionally), and the loop would not vectorise.
+inline double pick(bool take, double if_true, double if_false) {
+    std::uint64_t t, f;
+    std::memcpy(&t, &if_true, sizeof t);
+    std::memcpy(&f, &if_false, sizeof f);
+    const std::uint64_t mask = 0 - static_cast<std::uint64_t>(take);
+    t = (t & mask) | (f & ~mask);
+    double out;
+    std::memcpy(&out, &t, sizeof out);
+    return out;
+}
+
 template <bool kAnyFree>
 static inline __attribute__((always_inline)) void axial_nodes_body(
     double* __restrict a, double* __restrict b, double* __restrict w, double* __restrict q,
@@ -192,10 +209,16 @@ static inline __attribute__((always_inline)) void axial_nodes_body(
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
         const double R = alpha - beta + weight[i];
-        const double sliding = coulomb_node_speed(R, cs[i], cd[i], coulomb_constants_no_band(cs[i], cd[i], inv_m[i]), w[i]);
-        const double v = kAnyFree ? (cs[i] > 0.0 ? sliding : R / M[i]) : sliding;
+        const double c_s = cs[i], c_d = cd[i], mass = M[i];
+        const double r = std::abs(R);
+        const double slide_on = std::min(c_d * (1.0 + kSlideOnMargin), c_s);
+        const double threshold = pick(R * w[i] > 0.0, slide_on, c_s);
+        // Without a band (inv_band = 0, band_edge = C_d) a node at |R| ≤ C_d that passes the threshold gets 0.
+        const double u = pick(r <= c_d, (r - c_s) * 0.0, (r - c_d) * inv_m[i]);
+        const double sliding = pick(r > threshold, std::copysign(u, R), 0.0);
+        const double v = kAnyFree ? pick(c_s > 0.0, sliding, R / mass) : sliding;
         w[i] = v;
-        q[i] = R - M[i] * v;
+        q[i] = R - mass * v;
         a[i] = alpha - two_za[i] * v;
         b[i] = beta + two_zb[i] * v;
     }

@@ -104,11 +104,6 @@ inline CoulombConstants coulomb_constants(double c_s, double c_d, double M, doub
     return k;
 }
 
-// coulomb_constants(c_s, c_d, M, 0) for a caller that keeps 1/M (the same value as 1.0 / M).
-inline CoulombConstants coulomb_constants_no_band(double c_s, double c_d, double inv_m) {
-    return {std::min(c_d * (1.0 + kSlideOnMargin), c_s), c_d, 0.0, inv_m};
-}
-
 inline double coulomb_node_speed(double R, double c_s, double c_d, const CoulombConstants& k, double omega_prev) {
     const double a = std::abs(R);
     const double threshold = (R * omega_prev > 0.0) ? k.slide_on : c_s;
