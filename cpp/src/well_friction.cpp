@@ -62,7 +62,7 @@ SegmentContact segment_contact(const Parameters& p, const std::vector<Span>& spa
 }
 
 // One square root per segment; branch-free so that it vectorises (clones.hpp).
-DS_CLONES void half_cells(std::size_t n, const double* __restrict a, const double* __restrict b,
+DS_KERNEL void half_cells_kernel(std::size_t n, const double* __restrict a, const double* __restrict b,
                           const double* __restrict c, const double* __restrict ratio, const double* __restrict tension,
                           double* __restrict hs, double* __restrict hd) {
     for (std::size_t j = 0; j < n; ++j) {
@@ -73,22 +73,30 @@ DS_CLONES void half_cells(std::size_t n, const double* __restrict a, const doubl
         hd[j] = ratio[j] * s;
     }
 }
+DS_DISPATCHED(half_cells, (std::size_t n, const double* a, const double* b, const double* c, const double* ratio,
+               const double* tension, double* hs, double* hd),
+              (n, a, b, c, ratio, tension, hs, hd))
 
 // Segment k carries the wave the node active at the last step sent into it: α = P + ζv from node k (down), or
-// β = P − ζv from node k + 1 (up); node k was active iff k has the parity `odd_active` says. Branch-free.
-DS_CLONES void segment_tension(std::size_t segs, const double* __restrict z, const double* __restrict c,
-                               const double* __restrict v, unsigned odd_active, double* __restrict tension) {
-    for (std::size_t k = 0; k < segs; ++k) {
-        const bool from_above = ((k & 1u) == odd_active);
-        const double from_top = z[k] * v[k] - c[k];
-        const double from_bottom = -(c[k] + z[k] * v[k + 1]);
-        tension[k] = from_above ? from_top : from_bottom;
-    }
+// β = P − ζv from node k + 1 (up). On the parity storage the segments of one parity are one stream, and so are
+// the speeds of the active nodes: node k of the segments sent from above, node k + 1 of those sent from below.
+// The tension is written in index order (stride 2 from the kernel's view: t points at the segment's slot).
+DS_KERNEL void tension_from_above_kernel(std::size_t m, const double* __restrict z, const double* __restrict c,
+                                         const double* __restrict v, double* __restrict t) {
+    for (std::size_t i = 0; i < m; ++i) t[2 * i] = z[i] * v[i] - c[i];
 }
+DS_DISPATCHED(tension_from_above, (std::size_t m, const double* z, const double* c, const double* v, double* t),
+              (m, z, c, v, t))
+DS_KERNEL void tension_from_below_kernel(std::size_t m, const double* __restrict z, const double* __restrict c,
+                                         const double* __restrict v, double* __restrict t) {
+    for (std::size_t i = 0; i < m; ++i) t[2 * i] = -(c[i] + z[i] * v[i]);
+}
+DS_DISPATCHED(tension_from_below, (std::size_t m, const double* z, const double* c, const double* v, double* t),
+              (m, z, c, v, t))
 
 // The node capacities from the half-cells: node j gets segment j−1's half (its part `above`) and segment j's;
 // with a coupled node law (law_cs non-null) also its copies of C_s, C_d and the fall (C_s − C_d)/(k·ω_c).
-DS_CLONES void lump_nodes(std::size_t segs, const double* __restrict hs, const double* __restrict hd,
+DS_KERNEL void lump_nodes_kernel(std::size_t segs, const double* __restrict hs, const double* __restrict hd,
                           double* __restrict ns, double* __restrict nd, double* __restrict as, double* __restrict ad) {
     for (std::size_t j = 1; j < segs; ++j) {
         ns[j] = hs[j - 1] + hs[j];
@@ -97,10 +105,13 @@ DS_CLONES void lump_nodes(std::size_t segs, const double* __restrict hs, const d
         ad[j] = hd[j - 1];
     }
 }
+DS_DISPATCHED(lump_nodes, (std::size_t segs, const double* hs, const double* hd, double* ns, double* nd, double* as,
+               double* ad),
+              (segs, hs, hd, ns, nd, as, ad))
 
 // c_s, c_d and drop of a coupled node law from the node capacities; inv_v the inverse transition contact
 // speed 1/(k·ω_c) per node (0 without a band).
-DS_CLONES void refresh_law(std::size_t n, const double* __restrict cs, const double* __restrict cd,
+DS_KERNEL void refresh_law_kernel(std::size_t n, const double* __restrict cs, const double* __restrict cd,
                            const double* __restrict inv_v, double* __restrict law_cs, double* __restrict law_cd,
                            double* __restrict drop) {
     for (std::size_t j = 0; j < n; ++j) {
@@ -109,6 +120,9 @@ DS_CLONES void refresh_law(std::size_t n, const double* __restrict cs, const dou
         drop[j] = (cs[j] - cd[j]) * inv_v[j];
     }
 }
+DS_DISPATCHED(refresh_law, (std::size_t n, const double* cs, const double* cd, const double* inv_v, double* law_cs,
+               double* law_cd, double* drop),
+              (n, cs, cd, inv_v, law_cs, law_cd, drop))
 
 std::vector<double> inverse_contact_speed(const CoupledNodeLaw& law) {
     std::vector<double> inv(law.k.size(), 0.0);
@@ -175,9 +189,19 @@ void static_tension(const SegmentContact& s, double weight_on_bit, double* tensi
     }
 }
 
-void axial_segment_tension(const AxialGrid& g, const double* c, const double* v, std::int64_t n, unsigned shift,
-                           double* tension) {
-    segment_tension(g.segments, g.seg_impedance.data(), c, v, active_at(0, n, shift) ? 0u : 1u, tension);
+void axial_segment_tension(const AxialGrid& g, const ParityArray& c, const ParityArray& v, std::int64_t n,
+                           unsigned shift, double* tension) {
+    const std::size_t segs = g.segments;
+    const unsigned p = active_at(0, n, shift) ? 0u : 1u;  // the parity of the nodes active at step n
+    for (unsigned q = 0; q < 2; ++q) {  // the segments 2i + q
+        const std::size_t m = q ? segs / 2 : (segs + 1) / 2;
+        const double* z = g.lattice_seg_impedance.half(q);
+        // From below: node 2i + q + 1 is at index i + q of its half.
+        if (q == p)
+            tension_from_above(m, z, c.half(q), v.half(p), tension + q);
+        else
+            tension_from_below(m, z, c.half(q), v.half(p) + q, tension + q);
+    }
 }
 
 void lump_half_cells(const std::vector<double>& hs, const std::vector<double>& hd, std::vector<double>& node_static,
@@ -236,10 +260,13 @@ WellFriction build_well_friction(const Parameters& p, const Grid& g, const Axial
 
 namespace {
 
-DS_CLONES void interpolate(std::size_t n, const std::size_t* __restrict lower, const std::size_t* __restrict upper,
+DS_KERNEL void interpolate_kernel(std::size_t n, const std::size_t* __restrict lower, const std::size_t* __restrict upper,
                            const double* __restrict weight, const double* __restrict x, double* __restrict out) {
     for (std::size_t j = 0; j < n; ++j) out[j] = (1.0 - weight[j]) * x[lower[j]] + weight[j] * x[upper[j]];
 }
+DS_DISPATCHED(interpolate, (std::size_t n, const std::size_t* lower, const std::size_t* upper, const double* weight,
+               const double* x, double* out),
+              (n, lower, upper, weight, x, out))
 
 }  // namespace
 
@@ -272,11 +299,13 @@ void refresh(const SegmentContact& c, const std::vector<double>& tension, WellFr
 void refresh_torsion_capacities(WellFriction& w, Grid& g, FrictionCoupling* coupling) {
     refresh(w.torsion, w.torsion_tension, w, g, coupling ? &coupling->torsion_law : nullptr,
             &w.torsion_inv_contact_speed, coupling ? &coupling->torsion_joints : nullptr);
+    split_node_friction(g);
 }
 
 void refresh_axial_capacities(WellFriction& w, AxialGrid& a, FrictionCoupling* coupling) {
     refresh(w.axial, w.axial_tension, w, a, coupling ? &coupling->axial_law : nullptr, &w.axial_inv_contact_speed,
             coupling ? &coupling->axial_joints : nullptr);
+    split_axial_friction(a);
 }
 
 }  // namespace drillstring

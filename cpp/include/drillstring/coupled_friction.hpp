@@ -41,7 +41,9 @@ struct DepthSample {
     double weight;
 };
 
-inline double sample_at(const DepthSample& s, const double* x) {
+// x: a pointer or a ParityArray (index order either way).
+template <class Values>
+inline double sample_at(const DepthSample& s, const Values& x) {
     return s.weight == 0.0 ? x[s.lower] : (1.0 - s.weight) * x[s.lower] + s.weight * x[s.lower + 1];
 }
 
@@ -94,9 +96,9 @@ void solve_joints(const CoupledNodeLaw& law, const std::vector<JointContact>& jo
 
 // Working arrays of the batch solve (one per grid, sized to its nodes; rewritten every step, not state).
 struct CoupledScratch {
-    std::vector<double> R, w, y, step;
+    std::vector<double> R, w, y, step, x;  // x: the torsional speeds in index order (the grid keeps them by parity)
     void resize(std::size_t nodes) {
-        for (auto* v : {&R, &w, &y, &step}) v->assign(nodes, 0.0);
+        for (auto* v : {&R, &w, &y, &step, &x}) v->assign(nodes, 0.0);
     }
 };
 
@@ -152,7 +154,7 @@ inline double capacity_share(double reaction, double c_s) {
 
 // The torsional interior nodes active at step n with the coupled law, in place on the lattice waves c
 // (wave.hpp): `cross` per torsional node (0..N).
-void update_interior_coupled(const Grid& g, const FrictionCoupling& c, double* lattice, double* speed,
+void update_interior_coupled(const Grid& g, const FrictionCoupling& c, ParityArray& lattice, ParityArray& speed,
                              const CrossMotion* cross, CoupledScratch& scratch, std::int64_t n);
 
 }  // namespace drillstring

@@ -7,16 +7,18 @@
 // (ζ_a + ζ_b + d_j)·ω + Q(ω) = α_in − β_in with the Coulomb inclusion (friction.hpp) and sends
 // α_out = β_in + 2ζ_b·ω down, β_out = α_in − 2ζ_a·ω up.
 //
-// Storage (LatticeWaves): at any step every segment carries exactly one wave, the one the active node at
-// either end just sent into it: c[j] is α if node j was active at the last step, β if node j+1 was. Node j
-// reads α_in = c[j−1] and β_in = c[j] and writes β_out into c[j−1] and α_out into c[j]: in place, and the
-// nodes of one step touch disjoint pairs of slots.
+// Storage: at any step every segment carries exactly one wave, the one the active node at either end just sent
+// into it: c[j] is α if node j was active at the last step, β if node j+1 was. Node j reads α_in = c[j−1] and
+// β_in = c[j] and writes β_out into c[j−1] and α_out into c[j]: in place, and the nodes of one step touch
+// disjoint pairs of slots. Both grids keep c and the node speeds by parity (parity_array.hpp), so the slots
+// j−1 of one step's nodes are consecutive in one half and the slots j in the other.
 #pragma once
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "grid.hpp"
+#include "parity_array.hpp"
 
 namespace drillstring {
 
@@ -24,20 +26,6 @@ namespace drillstring {
 inline bool active_at(std::size_t j, std::int64_t n, unsigned shift = 0) {
     return ((static_cast<std::uint64_t>(n) + j + shift) & 1u) == 0;
 }
-
-class LatticeWaves {
-public:
-    // The lattice wave per segment, as c[j] above.
-    void assign(std::vector<double> c) { c_ = std::move(c); }
-    std::size_t segments() const { return c_.size(); }
-    double operator[](std::size_t j) const { return c_[j]; }
-    double* data() { return c_.data(); }
-    const double* data() const { return c_.data(); }
-    const std::vector<double>& values() const { return c_; }
-
-private:
-    std::vector<double> c_;
-};
 
 // α and β per segment at step n: the lattice wave where it is of that kind, 0 where the segment carries the
 // other one (down[j] = c[j] iff node j is active at n, up[j] = c[j] iff node j+1 is).
@@ -51,9 +39,10 @@ void waves_to_lattice(const std::vector<double>& down, const std::vector<double>
 // Updates the active interior nodes of step `n` (the step being made) among [j0, j1) (1 ≤ j0, j1 ≤ N) in place.
 // Nodes of one step are independent, so a step may be done in pieces, in any order of pieces.
 // `stick_band`: side_friction.model 1 (friction.hpp), else the ramp law.
-void update_interior_range(const Grid& g, double* c, double* speed, double omega_c, bool stick_band, std::int64_t n,
-                           std::size_t j0, std::size_t j1);
-inline void update_interior(const Grid& g, double* c, double* speed, double omega_c, bool stick_band, std::int64_t n) {
+void update_interior_range(const Grid& g, ParityArray& c, ParityArray& speed, double omega_c, bool stick_band,
+                           std::int64_t n, std::size_t j0, std::size_t j1);
+inline void update_interior(const Grid& g, ParityArray& c, ParityArray& speed, double omega_c, bool stick_band,
+                            std::int64_t n) {
     update_interior_range(g, c, speed, omega_c, stick_band, n, 1, g.segments);
 }
 
