@@ -194,6 +194,66 @@ def test_outputs_have_no_direct_feedthrough(unpacked, version):
     inst.free()
 
 
+def bits(values):
+    return np.asarray(values, dtype=np.float64).view(np.uint64)
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_any_outputs_read_in_any_order_are_those_of_reading_all(unpacked, version):
+    """The FMU computes the outputs that sum over the string only once asked for: reading a few outputs, a
+    sum for the first time, or all of them in another order gives the same bits as reading every output at
+    every point, also after an input change in a step shorter than dt (step n's outputs keep the inputs they
+    were first read with) and across get/set state."""
+    params, inputs = case(0, 1)  # motor torque: the top's side friction and the energy depend on the input
+    h = 0.001  # shorter than dt: most doSteps take no internal step
+    dt = _core.Core(params).dt
+    every = Fmu(unpacked, version).init(params, inputs)
+    some = Fmu(unpacked, version).init(params, inputs)
+    names = every.output_names
+    summed = ["side_friction.torque", "string.stuck_fraction", "string.energy", "axial.energy"]
+    ends = [n for n in names if n not in summed]
+    rng = np.random.default_rng(3)
+    saved = None
+    first_reads = []  # where each sum is read for the first time
+    for k in range(900):
+        changed = k % 3 == 1
+        if changed:
+            u = {"topdrive.motor_torque": 9000.0 + 3000.0 * math.sin(0.05 * k)}
+            every.set(u)
+            some.set(u)
+        internal_step = math.floor((k + 1) * h / dt + 1e-9) > math.floor(k * h / dt + 1e-9)
+        every.step(h, t=k * h)
+        some.step(h, t=k * h)
+        want = dict(zip(names, every.outputs()))
+        if k >= 300 and len(first_reads) < len(summed):
+            # A sum read for the first time right after a step that changed the input without an internal
+            # step, the step's other outputs having been read before the change.
+            pick = [summed[len(first_reads)]] if changed and not internal_step else [ends[k % len(ends)]]
+            if pick[0] in summed:
+                first_reads.append(k)
+        elif k < 300:
+            pick = list(rng.choice(ends, size=int(rng.integers(1, 4)), replace=False))
+        else:
+            pick = list(rng.permutation(names)[: int(rng.integers(1, len(names) + 1))])
+        got = some.get_many(pick)
+        assert np.array_equal(bits(got), bits([want[n] for n in pick])), (k, pick)
+        if k == 500:
+            saved = (every.get_state(), some.get_state())
+        if k == 700:
+            every.set_state(saved[0])
+            some.set_state(saved[1])
+            assert np.array_equal(bits(some.get_many(names[::-1])), bits(every.outputs()[::-1]))
+            every.time = some.time = 501 * h
+            for j in range(501, 701):
+                every.step(h, t=j * h)
+                some.step(h, t=j * h)
+            assert np.array_equal(bits(some.outputs()), bits(every.outputs()))
+    assert len(first_reads) == len(summed) and first_reads[-1] < 500, first_reads
+    for s in saved:
+        every.free_state(s)
+    every.free(), some.free()
+
+
 # --- time -----------------------------------------------------------------------------------------
 @pytest.mark.parametrize("version", VERSIONS)
 def test_communication_steps_of_1_7_and_100_ms_agree_at_common_times(unpacked, version):

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
@@ -15,12 +16,46 @@ namespace drillstring::fmu {
 
 namespace {
 
+// The inputs of the variable table, found once: doStep compares them on every call.
+const std::vector<double Inputs::*>& input_fields() {
+    static const std::vector<double Inputs::*> fields = [] {
+        std::vector<double Inputs::*> f;
+        for (std::size_t i = 0; i < variable_count(); ++i)
+            if (variable_table()[i].causality == Causality::Input) f.push_back(variable_table()[i].input);
+        return f;
+    }();
+    return fields;
+}
+
 bool same_inputs(const Inputs& a, const Inputs& b) {
-    for (std::size_t i = 0; i < variable_count(); ++i) {
-        const VariableInfo& v = variable_table()[i];
-        if (v.causality == Causality::Input && get_input(a, v) != get_input(b, v)) return false;
-    }
+    for (double Inputs::*f : input_fields())
+        if (a.*f != b.*f) return false;
     return true;
+}
+
+// The outputs Simulator::outputs sums over the string, each with its switch in OutputSums; bit i of a sum
+// set is kSums[i]. A switch not listed here keeps its default (on): such an output is always computed.
+struct SumOutput {
+    double Outputs::*output;
+    bool OutputSums::*flag;
+};
+constexpr SumOutput kSums[] = {
+    {&Outputs::side_friction_torque, &OutputSums::side_friction_torque},
+    {&Outputs::string_stuck_fraction, &OutputSums::string_stuck_fraction},
+    {&Outputs::string_energy, &OutputSums::string_energy},
+    {&Outputs::axial_energy, &OutputSums::axial_energy},
+};
+
+unsigned sum_bits(const VariableInfo& v) {
+    for (unsigned i = 0; i < std::size(kSums); ++i)
+        if (v.output == kSums[i].output) return 1u << i;
+    return 0;
+}
+
+OutputSums to_sums(unsigned bits) {
+    OutputSums s;
+    for (unsigned i = 0; i < std::size(kSums); ++i) s.*kSums[i].flag = (bits >> i) & 1u;
+    return s;
 }
 
 bool same_sections(const std::vector<Section>& a, const std::vector<Section>& b) {
@@ -259,7 +294,7 @@ void Instance::exit_initialization() {
     sim_ = std::move(sim);
     ahead_.reset();
     ahead_valid_ = false;
-    remainder_ = 0.0;
+    set_remainder(0.0);
     invalidate_outputs();
     mode_ = Mode::Step;
     if (logging(kLogEvents)) {
@@ -289,7 +324,7 @@ void Instance::do_step(double t, double h) {
     if (!same_inputs(sim_->inputs(), inputs_)) {
         sim_->set_inputs(inputs_);
         ahead_valid_ = false;
-        hi_valid_ = false;
+        hi_.valid = false;
     }
     // Internal steps ending at or before the new communication point.
     double r = remainder_ + h;
@@ -302,20 +337,23 @@ void Instance::do_step(double t, double h) {
         if (ahead_valid_) {
             // The look-ahead is exactly the next step with these inputs: take it instead of recomputing it.
             std::swap(sim_, ahead_);
-            lo_ = hi_;
-            lo_valid_ = hi_valid_;
-            hi_valid_ = false;
+            std::swap(lo_, hi_);
+            hi_.valid = false;
             ahead_valid_ = false;
             --k;
         }
         if (k > 0) {
             sim_->step(k);
-            lo_valid_ = false;
-            hi_valid_ = false;
+            invalidate_outputs();
             ahead_valid_ = false;
         }
     }
+    set_remainder(r);
+}
+
+void Instance::set_remainder(double r) {
     remainder_ = r;
+    fraction_ = sim_ ? r / sim_->dt() : 0.0;
 }
 
 void Instance::reset() {
@@ -330,8 +368,9 @@ void Instance::reset() {
     ahead_.reset();
     ahead_valid_ = false;
     trial_.reset();
-    remainder_ = 0.0;
+    set_remainder(0.0);
     invalidate_outputs();
+    read_sums_ = 0;
 }
 
 double Instance::time() const {
@@ -373,44 +412,79 @@ const Simulator& Instance::output_simulator() const {
 }
 
 void Instance::invalidate_outputs() const {
-    lo_valid_ = hi_valid_ = false;
+    lo_.valid = hi_.valid = false;
 }
 
-const Outputs& Instance::lo() const {
-    if (!lo_valid_) {
-        lo_ = sim_->outputs();
-        lo_valid_ = true;
+// `out` computed from `sim` with the sums read so far; outputs it had already stay as they were.
+void Instance::complete(StepOutputs& out, const Simulator& sim) const {
+    const Outputs fresh = sim.outputs(to_sums(read_sums_));
+    if (out.valid) {
+        for (unsigned i = 0; i < std::size(kSums); ++i)
+            if ((read_sums_ & ~out.sums) >> i & 1u) out.values.*kSums[i].output = fresh.*kSums[i].output;
+    } else {
+        out.values = fresh;
+        out.inputs = sim.inputs();
+        out.valid = true;
     }
-    return lo_;
+    out.sums = read_sums_;
 }
 
-const Outputs& Instance::hi() const {
-    if (!hi_valid_) {
-        if (!ahead_valid_) {
-            if (ahead_) {
-                ahead_->copy_state_from(*sim_);  // a state of this instance's own: no checks needed
-            } else {
-                ahead_ = std::make_unique<Simulator>(*sim_);
-            }
-            ahead_->step();
-            ahead_valid_ = true;
+const Outputs& Instance::compute_lo(unsigned sums) const {
+    read_sums_ |= sums;
+    if (lo_.valid && !same_inputs(lo_.inputs, sim_->inputs())) {
+        // A doStep without an internal step has given the simulator new inputs since these outputs were
+        // computed: they stay those of the inputs then (step n's outputs depend on the inputs held), and so
+        // do the sums added now.
+        Simulator then(*sim_);
+        then.set_inputs(lo_.inputs);
+        complete(lo_, then);
+    } else {
+        complete(lo_, *sim_);
+    }
+    return lo_.values;
+}
+
+const Outputs& Instance::compute_hi(unsigned sums) const {
+    read_sums_ |= sums;
+    if (!ahead_valid_) {
+        if (ahead_) {
+            ahead_->copy_state_from(*sim_);  // a state of this instance's own: no checks needed
+        } else {
+            ahead_ = std::make_unique<Simulator>(*sim_);
         }
-        hi_ = ahead_->outputs();
-        hi_valid_ = true;
+        ahead_->step();
+        ahead_valid_ = true;
     }
-    return hi_;
+    complete(hi_, *ahead_);  // hi_ is dropped whenever ahead_ is
+    return hi_.values;
 }
 
-double Instance::output_value(const VariableInfo& v) const {
+inline const Outputs& Instance::lo(unsigned sums) const {
+    return lo_.valid && !(sums & ~lo_.sums) ? lo_.values : compute_lo(sums);
+}
+
+inline const Outputs& Instance::hi(unsigned sums) const {
+    return hi_.valid && !(sums & ~hi_.sums) ? hi_.values : compute_hi(sums);
+}
+
+inline double Instance::output_value(const VariableInfo& v) const {
     if (!sim_) return get_output(output_simulator().outputs(), v);
-    const double frac = remainder_ / sim_->dt();
-    const double a = get_output(lo(), v);
-    if (frac < 1e-9) return a;
-    const double b = get_output(hi(), v);
-    return a + frac * (b - a);
+    const unsigned sums = sum_bits(v);
+    const double a = lo(sums).*v.output;
+    if (fraction_ < 1e-9) return a;
+    const double b = hi(sums).*v.output;
+    return a + fraction_ * (b - a);
 }
 
 double Instance::get_float(std::uint32_t vr) const {
+    // An output, read at every communication point: straight to its value (find_variable is null for the
+    // time's 0; get_any_float would find the same variable).
+    if (const VariableInfo* v = find_variable(vr); v && v->causality == Causality::Output && v->type == VarType::Real)
+        return output_value(*v);
+    return get_any_float(vr);
+}
+
+double Instance::get_any_float(std::uint32_t vr) const {
     const VariableRef r = lookup(vr);
     if (r.kind == VariableRef::Kind::Time) return time();
     if (r.kind != VariableRef::Kind::Core || r.core->type != VarType::Real)
@@ -546,7 +620,7 @@ void Instance::set_state(const Snapshot& s) {
     start_time_ = s.start_time;
     stop_defined_ = s.stop_defined;
     stop_time_ = s.stop_time;
-    remainder_ = s.has_sim ? s.remainder : 0.0;
+    set_remainder(s.has_sim ? s.remainder : 0.0);
 }
 
 std::vector<std::uint8_t> Instance::serialize(const Snapshot& s) const {

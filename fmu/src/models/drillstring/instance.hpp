@@ -12,6 +12,12 @@
 // the state at step n (whose inputs are those of the last doStep), so it is a pure function of the core
 // State: the FMU state (core State + r + bookkeeping) restores the outputs exactly. When the next doStep
 // is taken with the same inputs, the look-ahead becomes the real step instead of being recomputed.
+//
+// Outputs on demand. The outputs of step n and n + 1 are computed at the first get that needs them and kept
+// until the state moves; the outputs that sum over the string (OutputSums: side friction, stuck fraction,
+// energies, O(N) each) only once some get has asked for them, and from then on with every step's outputs
+// (a master reads the same outputs at each point). A sum is the same number whichever other outputs are
+// computed with it.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -82,9 +88,15 @@ private:
     std::unique_ptr<Simulator> build_simulator() const;
     const Simulator& output_simulator() const;  // sim_ or (in initialization mode) a trial built on demand
     double output_value(const VariableInfo& v) const;
-    const Outputs& lo() const;
-    const Outputs& hi() const;
+    // The outputs of step n (lo) and n + 1 (hi), with at least the sums of `sums` (bits, sum_bits in
+    // instance.cpp).
+    const Outputs& lo(unsigned sums) const;
+    const Outputs& hi(unsigned sums) const;
+    const Outputs& compute_lo(unsigned sums) const;  // lo and hi when not at hand
+    const Outputs& compute_hi(unsigned sums) const;
+    double get_any_float(std::uint32_t vr) const;  // get_float of every kind of variable
     void invalidate_outputs() const;
+    void set_remainder(double r);
     void check_parameter_settable(const std::string& name) const;
     void check_input_settable(const std::string& name) const;
     void parameters_changed() { trial_.reset(); }
@@ -95,11 +107,20 @@ private:
 
     std::unique_ptr<Simulator> sim_;  // from exitInitializationMode on
     double remainder_ = 0.0;          // communication time = sim_->time() + remainder_
+    double fraction_ = 0.0;           // remainder_ / dt: the interpolation weight of step n + 1
     mutable std::unique_ptr<Simulator> ahead_;  // sim_ advanced by one step (look-ahead)
     mutable bool ahead_valid_ = false;
     mutable std::unique_ptr<Simulator> trial_;  // initialization mode: outputs before exit
-    mutable Outputs lo_, hi_;
-    mutable bool lo_valid_ = false, hi_valid_ = false;
+    // The outputs of one step as computed: with the sums of `sums`, by a simulator holding `inputs`.
+    struct StepOutputs {
+        Outputs values;
+        unsigned sums = 0;
+        Inputs inputs;
+        bool valid = false;
+    };
+    mutable StepOutputs lo_, hi_;
+    void complete(StepOutputs& out, const Simulator& sim) const;
+    mutable unsigned read_sums_ = 0;  // the sums some get has asked for
     mutable std::string string_value_;
 };
 
