@@ -199,7 +199,11 @@ Status set_values(const Call& c, const ValueRef vr[], std::size_t nvr, const T v
 
 Status get_float64(const Call& c, const ValueRef vr[], std::size_t nvr, double values[],
                    std::size_t n_values) noexcept {
-    return get_values(c, vr, nvr, values, n_values, [](Instance& i, ValueRef r) { return i.get_float(r); });
+    // The whole array in one call: a master reads its outputs this way at every communication point.
+    return call(c, [&](Instance& i) {
+        if (begin_values(c, i, vr, nvr, values, n_values)) i.get_floats(vr, nvr, values);
+        return Status::OK;
+    });
 }
 
 Status get_int32(const Call& c, const ValueRef vr[], std::size_t nvr, std::int32_t values[],

@@ -484,6 +484,10 @@ double Instance::get_float(std::uint32_t vr) const {
     return get_any_float(vr);
 }
 
+void Instance::get_floats(const std::uint32_t* vr, std::size_t n, double* values) const {
+    for (std::size_t k = 0; k < n; ++k) values[k] = get_float(vr[k]);
+}
+
 double Instance::get_any_float(std::uint32_t vr) const {
     const VariableRef r = lookup(vr);
     if (r.kind == VariableRef::Kind::Time) return time();

@@ -59,6 +59,7 @@ public:
     // --- values (throw FmuError for unknown references, wrong types, or a wrong mode for that variable)
     VariableRef lookup(std::uint32_t value_reference) const;
     double get_float(std::uint32_t vr) const;
+    void get_floats(const std::uint32_t* vr, std::size_t n, double* values) const;  // get_float of each
     std::int64_t get_integer(std::uint32_t vr) const;
     const std::string& get_string(std::uint32_t vr) const;
     void set_float(std::uint32_t vr, double value);

@@ -87,6 +87,7 @@ public:
     };
     Ref lookup(std::uint32_t value_reference) const;
     double get_float(std::uint32_t vr) const;
+    void get_floats(const std::uint32_t* vr, std::size_t n, double* values) const;  // get_float of each
     std::int64_t get_integer(std::uint32_t vr) const;
     const std::string& get_string(std::uint32_t vr) const;
     void set_float(std::uint32_t vr, double value);
@@ -254,6 +255,11 @@ double TableInstance<M>::get_float(std::uint32_t vr) const {
     if (!r.v) return time();
     if (r.v->integer) throw FmuError(describe(r, vr) + " is not a " + float_type() + " variable");
     return value(*r.v);
+}
+
+template <class M>
+void TableInstance<M>::get_floats(const std::uint32_t* vr, std::size_t n, double* values) const {
+    for (std::size_t k = 0; k < n; ++k) values[k] = get_float(vr[k]);
 }
 
 template <class M>
