@@ -1,5 +1,6 @@
 #include "drillstring/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -101,28 +102,67 @@ void Simulator::refresh_well_friction() {
     mark_uniform_friction(grid_);  // the fast path of constant friction where the new capacities allow it
 }
 
-double Simulator::sent_down(std::size_t j) const {
+// Defined first so that the sums of outputs() inline them.
+inline double Simulator::sent_down(std::size_t j, bool fresh) const {
     // Node j active at the last step: its α is still in segment j. Otherwise node j+1 was, and it turned that α
     // into β_out = α − 2ζ_j·ω_{j+1}.
-    if (active_at(j, state_.step)) return waves_[j];
+    if (fresh) return waves_[j];
     return waves_[j] + 2.0 * grid_.seg_impedance[j] * state_.speed[j + 1];
 }
 
-double Simulator::sent_up(std::size_t j) const {
-    if (active_at(j, state_.step)) return waves_[j - 1];
+inline double Simulator::sent_up(std::size_t j, bool fresh) const {
+    if (fresh) return waves_[j - 1];
     return waves_[j - 1] - 2.0 * grid_.seg_impedance[j - 1] * state_.speed[j - 1];
 }
 
-double Simulator::interior_side_friction(std::size_t j) const {
+inline double Simulator::interior_side_friction(std::size_t j, bool fresh) const {
     // The node balance of wave.hpp solved for Q at the node's last update: the torque just above the node
-    // minus the torque just below it minus the viscous part. A node not yet updated (the initial state, no
-    // node solve) has none.
-    const std::int64_t last_update = active_at(j, state_.step) ? state_.step : state_.step - 1;
-    if (last_update <= 0) return 0.0;
+    // minus the torque just below it minus the viscous part.
     const double w = state_.speed[j];
-    const double above = sent_up(j) + grid_.seg_impedance[j - 1] * w;
-    const double below = sent_down(j) - grid_.seg_impedance[j] * w;
+    const double above = sent_up(j, fresh) + grid_.seg_impedance[j - 1] * w;
+    const double below = sent_down(j, fresh) - grid_.seg_impedance[j] * w;
     return above - below - grid_.node_viscous[j] * w;
+}
+
+double Simulator::sent_down(std::size_t j) const { return sent_down(j, active_at(j, state_.step)); }
+
+double Simulator::sent_up(std::size_t j) const { return sent_up(j, active_at(j, state_.step)); }
+
+double Simulator::interior_side_friction(std::size_t j) const {
+    // A node not yet updated (the initial state, no node solve) has none.
+    const bool fresh = active_at(j, state_.step);
+    const std::int64_t last_update = fresh ? state_.step : state_.step - 1;
+    if (last_update <= 0) return 0.0;
+    return interior_side_friction(j, fresh);
+}
+
+void Simulator::add_string_sums(bool side_friction, bool wave_energy, double& friction, double& energy) const {
+    const std::size_t n = grid_.segments;
+    // Before step 2 some nodes have no update yet (no reaction): node by node.
+    const bool by_node = side_friction && state_.step < 2;
+    if (by_node)
+        for (std::size_t j = 1; j < n; ++j) friction += interior_side_friction(j);
+    const bool f = side_friction && !by_node, e = wave_energy;
+    if (!f && !e) return;
+    // One sweep for both sums, each still added in node order, the nodes taken in pairs (fresh, not fresh)
+    // so that no node needs the parity test: the two running sums overlap instead of each waiting on its
+    // own loop. In locals: stores through the references would put each addition through memory.
+    double fr = friction, en = energy;
+    auto energy_of = [&](std::size_t j) { return waves_[j] * waves_[j] / (2.0 * grid_.seg_impedance[j]); };
+    auto node = [&](std::size_t j, bool fresh) {
+        if (f) fr += interior_side_friction(j, fresh);
+        if (e) en += energy_of(j);
+    };
+    if (e) en += energy_of(0);
+    std::size_t j = 1;
+    if (j < n && !active_at(j, state_.step)) node(j++, false);
+    for (; j + 1 < n; j += 2) {
+        node(j, true);
+        node(j + 1, false);
+    }
+    if (j < n) node(j, true);
+    friction = fr;
+    energy = en;
 }
 
 void Simulator::torsion_as_cross(std::int64_t step) {
@@ -434,16 +474,13 @@ Outputs Simulator::outputs(const OutputSums& sums) const {
     // Side friction: interior nodes carry the torque imbalance across them (C_d·sgn ω when sliding, the
     // holding reaction when stuck); the end nodes' reactions were recorded by their solves.
     double friction = top_friction + bit_friction, energy = 0.0;
-    std::size_t stuck = (s.speed.front() == 0.0) + (s.speed.back() == 0.0);
-    if (sums.side_friction_torque)
-        for (std::size_t j = 1; j < n; ++j) friction += interior_side_friction(j);
-    if (sums.string_stuck_fraction)
-        for (std::size_t j = 1; j < n; ++j) stuck += (s.speed[j] == 0.0);
     // Each segment carries one lattice wave c, standing for the segment's energy over both steps between
     // updates of its end nodes: dt·c²/(2ζ) (rigid rotation: ½·ζ·dt·Ω², the segment's inertia ζ·dt).
-    if (sums.string_energy)
-        for (std::size_t j = 0; j < n; ++j) energy += waves_[j] * waves_[j] / (2.0 * grid_.seg_impedance[j]);
+    add_string_sums(sums.side_friction_torque, sums.string_energy, friction, energy);
     energy *= grid_.dt;
+    // The nodes at rest, ends included (a count: in any order, so std::count's vectorised one).
+    const std::size_t stuck =
+        sums.string_stuck_fraction ? static_cast<std::size_t>(std::count(s.speed.begin(), s.speed.end(), 0.0)) : 0;
     // A lumped inertia under the trapezoidal rule over its update interval h stores ½·I·(ω + u·h/(2I))², u
     // the torque driving it through the waves: the energy its discretisation conserves exactly (its
     // wave-digital form).

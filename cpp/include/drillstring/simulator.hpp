@@ -121,6 +121,13 @@ private:
     double sent_down(std::size_t j) const;
     double sent_up(std::size_t j) const;
     double interior_side_friction(std::size_t j) const;  // Q of interior node j (1..N−1) at its last update
+    // The same for a node that was (`fresh`) or was not active at the last step, updated at least once.
+    double sent_down(std::size_t j, bool fresh) const;
+    double sent_up(std::size_t j, bool fresh) const;
+    double interior_side_friction(std::size_t j, bool fresh) const;
+    // outputs(): adds the interior nodes' side friction and the segments' c²/(2ζ) to the totals, each in node
+    // order (only those asked for).
+    void add_string_sums(bool side_friction, bool wave_energy, double& friction, double& energy) const;
     // cross_on_axial_ of the axial nodes active at step n from the torsional state at the start of the step;
     // cross_on_torsion_ of the torsional nodes active at step n from the axial state just stepped.
     void torsion_as_cross(std::int64_t n);
