@@ -4,10 +4,15 @@
    all outputs read at every communication point) through the FMU's C API and through the core
    directly (``_core.Core.run`` with output_interval = h, whose loop is C++ too), in the same process
    run. The FMU is driven by a small C master compiled here with the system C compiler (``cc``), so no
-   Python call overhead is counted; without a compiler the script says so and skips this part;
+   Python call overhead is counted; without a compiler the script says so and skips this part. Also
+   with only the outputs that cost O(1) read (not the four that sum over the string) and with none;
 2. the real-time factor of ``fmpy.simulate_fmu`` (a Python master) at 1 ms and 10 ms communication steps.
 
-    python benchmarks/bench_fmu.py [--t-end 20] [--repeat 3]
+    python benchmarks/bench_fmu.py [--t-end 20] [--repeat 3] [--against OTHER.fmu] [--clock cpu]
+
+``--against``: an FMI 2 DrillString FMU of another build (an earlier one, say), timed in the same run,
+its runs alternating with this build's, so that both see the same load. ``--clock cpu``: the process's
+CPU time instead of the wall time, steadier on a machine shared with other jobs.
 """
 
 from __future__ import annotations
@@ -43,7 +48,10 @@ C_MASTER = r"""
 static void logger(fmi2ComponentEnvironment e, fmi2String name, fmi2Status s, fmi2String cat, fmi2String msg, ...) {
     (void)e; if (s >= fmi2Error) fprintf(stderr, "[%s] %s: %s\n", cat, name, msg);
 }
-static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
+#ifndef BENCH_CLOCK
+#define BENCH_CLOCK CLOCK_MONOTONIC
+#endif
+static double now(void) { struct timespec t; clock_gettime(BENCH_CLOCK, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
 #define LOAD(T, f) T##TYPE* f = (T##TYPE*)dlsym(lib, #f); if (!f) { fprintf(stderr, "no %s\n", #f); return 1; }
 
 /* usage: master LIB RESOURCE_URI GUID H N READ_OUTPUTS NOUT vr... -- NPAR (vr kind value)... */
@@ -88,7 +96,7 @@ int main(int argc, char** argv) {
 """
 
 
-def build_master(workdir: Path):
+def build_master(workdir: Path, cpu_clock=False):
     cc = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
     if cc is None:
         return None
@@ -97,8 +105,9 @@ def build_master(workdir: Path):
     src = workdir / "master.c"
     src.write_text(C_MASTER)
     exe = workdir / "master"
-    subprocess.run([cc, "-O2", "-std=c99", "-D_POSIX_C_SOURCE=199309L", f"-I{headers}", str(src), "-o", str(exe),
-                    "-ldl"], check=True, capture_output=True)
+    clock = ["-DBENCH_CLOCK=CLOCK_PROCESS_CPUTIME_ID"] if cpu_clock else []
+    subprocess.run([cc, "-O2", "-std=c99", "-D_POSIX_C_SOURCE=199309L", *clock, f"-I{headers}", str(src), "-o",
+                    str(exe), "-ldl"], check=True, capture_output=True)
     return exe
 
 
@@ -112,43 +121,62 @@ def master_run(exe, so, guid, uri, h, n, read, out_vrs, param_args):
     return float(wall), float(check), float(bit_speed)
 
 
+CLOCK = time.perf_counter  # or time.process_time (--clock cpu)
+
+
 def best(f, repeat):
     times = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         out = f()
-        times.append(time.perf_counter() - t0)
+        times.append(CLOCK() - t0)
     return min(times), out
+
+
+# The outputs that sum over the string (OutputSums in simulator.hpp, O(N) each); the FMU computes them
+# only once asked for.
+SUMMED = ("side_friction.torque", "string.stuck_fraction", "string.energy", "axial.energy")
+
+
+def unpack_fmu(fmu: Path, into: Path):
+    """(binary, GUID, resource URI) of an FMI 2 DrillString FMU, unzipped into `into`."""
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(into)
+    guid = (into / "modelDescription.xml").read_text().split('guid="', 1)[1].split('"', 1)[0]
+    return into / "binaries" / "linux64" / "DrillString.so", guid, (into / "resources").as_uri()
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--t-end", type=float, default=20.0, help="simulated time per run [s] (default 20)")
     ap.add_argument("--repeat", type=int, default=3, help="runs per figure, best taken (default 3)")
+    ap.add_argument("--against", type=Path, help="an FMI 2 DrillString FMU of another build, timed alongside")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="wall time (default) or the process's CPU time")
     args = ap.parse_args(argv)
     t_end, repeat = args.t_end, args.repeat
+    global CLOCK
+    CLOCK = time.process_time if args.clock == "cpu" else time.perf_counter
 
     core = _core.Core(PARAMS)
     dt, cells = core.dt, core.grid()["segments"]
     table = {v["name"]: v for v in _core.variable_table()}
     outputs = [v["name"] for v in _core.variable_table() if v["causality"] == "output"]
     print(f"case: default 2,500 m string, {cells} cells, dt = {dt * 1e3:.4f} ms, side friction and bit law on; "
-          f"{t_end:g} s simulated, best of {repeat}")
+          f"{t_end:g} s simulated, best of {repeat}, {args.clock} time")
 
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         fmu = dfmu.export(tmp / "DrillString.fmu", fmi_version=2)
-        unzipped = tmp / "unzipped"
-        with zipfile.ZipFile(fmu) as z:
-            z.extractall(unzipped)
-        guid = dfmu.model_description(2).split('guid="', 1)[1].split('"', 1)[0]
-        so = unzipped / "binaries" / "linux64" / "DrillString.so"
+        builds = {"this build": unpack_fmu(fmu, tmp / "unzipped")}
+        if args.against:
+            builds[f"against {args.against.name}"] = unpack_fmu(args.against, tmp / "against")
 
         print("\n1. Cost per doStep beyond the physics (C master over the FMI 2 API vs the core's own loop,"
               " all outputs read at every communication point)")
         exe = None
         try:
-            exe = build_master(tmp)
+            exe = build_master(tmp, cpu_clock=args.clock == "cpu")
         except subprocess.CalledProcessError as e:  # pragma: no cover - depends on the machine
             print(f"   (could not compile the C master: {e.stderr.decode(errors='replace')[:200]})")
         if exe is None:
@@ -157,12 +185,14 @@ def main(argv=None) -> int:
             params = [(table[n]["value_reference"], "i" if table[n]["type"] == "Integer" else "r", v)
                       for n, v in {**PARAMS, **INPUTS}.items()]
             out_vrs = [table[n]["value_reference"] for n in outputs]
-            uri = (unzipped / "resources").as_uri()
+            o1_vrs = [table[n]["value_reference"] for n in outputs if n not in SUMMED]
             print("   physics = the core's internal steps of the run, timed alone (Core.step(n) in one C++ loop);")
-            print("   beyond = (FMU run - physics) / doSteps: the glue, the outputs at each point (interpolated")
-            print("   between internal steps), the look-ahead step's state copy; core.run = the core's own sampled run")
-            print(f"   {'comm. step':>10} {'doSteps':>8} {'steps':>6} {'physics':>9} {'FMU':>9} {'beyond':>9} "
-                  f"{'FMU, no get':>12} {'core.run':>9}   [ns per doStep]")
+            print("   FMU = the FMU's run, all outputs read at every point; beyond = (FMU - physics) / doSteps: the")
+            print("   glue, the outputs at each point (interpolated between internal steps), the look-ahead step's")
+            print(f"   state copy; O(1) outs = only the {len(o1_vrs)} outputs that do not sum over the string read;")
+            print("   no get = no output read; core.run = the core's own sampled run")
+            print(f"   {'comm. step':>10} {'doSteps':>8} {'steps':>6} {'physics':>8} {'FMU':>8} {'beyond':>8} "
+                  f"{'O(1) outs':>10} {'beyond':>8} {'no get':>8} {'core.run':>9}   [ns per doStep]")
             for label, h in (("1 ms", 1e-3), ("dt", dt), ("7 ms", 7e-3), ("10 ms", 1e-2), ("100 ms", 1e-1)):
                 n = int(round(t_end / h))
                 steps = int(np.floor(n * h / dt + 1e-9))
@@ -172,17 +202,27 @@ def main(argv=None) -> int:
                         c.set_input(name, value)
                 t_phys = min(best(lambda c=c: c.step(steps), 1)[0] for c in sims)
                 t_run, ref = best(lambda: _core.Core(PARAMS).run(n * h, h, inputs=INPUTS), repeat)
-                runs = [master_run(exe, so, guid, uri, h, n, True, out_vrs, params) for _ in range(repeat)]
-                t_fmu = min(r[0] for r in runs)
-                t_noget = min(master_run(exe, so, guid, uri, h, n, False, out_vrs, params)[0] for _ in range(repeat))
+                # The builds' runs alternate, so that a change of the machine's load falls on all of them.
+                runs = {b: {"all": [], "o1": [], "none": []} for b in builds}
+                for _ in range(repeat):
+                    for b, (so, guid, uri) in builds.items():
+                        runs[b]["all"].append(master_run(exe, so, guid, uri, h, n, True, out_vrs, params))
+                        runs[b]["o1"].append(master_run(exe, so, guid, uri, h, n, True, o1_vrs, params))
+                        runs[b]["none"].append(master_run(exe, so, guid, uri, h, n, False, out_vrs, params))
                 # The same run gives the same answer (the core also samples t = 0).
                 want = float(np.sum(ref[outputs[0]][1:]))
-                assert abs(runs[0][1] - want) <= 1e-9 * max(1.0, abs(want)), (runs[0][1], want)
                 per = 1e9 / n
-                print(f"   {label:>10} {n:>8} {steps:>6} {t_phys * per:>9.0f} {t_fmu * per:>9.0f} "
-                      f"{(t_fmu - t_phys) * per:>9.0f} {t_noget * per:>12.0f} {t_run * per:>9.0f}")
+                for b in builds:
+                    for kind in ("all", "o1"):
+                        got = runs[b][kind][0][1]
+                        assert abs(got - want) <= 1e-9 * max(1.0, abs(want)), (b, kind, got, want)
+                    t_fmu, t_o1, t_noget = (min(r[0] for r in runs[b][kind]) for kind in ("all", "o1", "none"))
+                    print(f"   {label:>10} {n:>8} {steps:>6} {t_phys * per:>8.0f} {t_fmu * per:>8.0f} "
+                          f"{(t_fmu - t_phys) * per:>8.0f} {t_o1 * per:>10.0f} {(t_o1 - t_phys) * per:>8.0f} "
+                          f"{t_noget * per:>8.0f} {t_run * per:>9.0f}" + (f"   {b}" if len(builds) > 1 else ""))
 
-        print("\n2. fmpy.simulate_fmu (Python master, every output recorded), real-time factor = simulated / wall")
+        print("\n2. fmpy.simulate_fmu (Python master, every output recorded), real-time factor = simulated / "
+              f"{args.clock} time")
         import fmpy
         for version in (2, 3):
             path = dfmu.export(tmp / f"DS{version}.fmu", fmi_version=version)
@@ -190,7 +230,7 @@ def main(argv=None) -> int:
                 wall, res = best(lambda: fmpy.simulate_fmu(str(path), start_values={**PARAMS, **INPUTS},
                                                            stop_time=t_end, output_interval=h, output=outputs),
                                  repeat)
-                print(f"   FMI {version}, communication step {h * 1e3:>4g} ms: {wall:6.3f} s wall, "
+                print(f"   FMI {version}, communication step {h * 1e3:>4g} ms: {wall:6.3f} s {args.clock}, "
                       f"real-time factor {t_end / wall:8.1f}  ({len(res) - 1} doSteps, {wall / (len(res) - 1) * 1e6:.1f} "
                       f"us each)")
         t_core, _ = best(lambda: _core.Core(PARAMS).run(t_end, 1e-3, inputs=INPUTS), repeat)
