@@ -50,6 +50,10 @@ public:
     double* half(unsigned p) { return p ? odd() : even(); }
     const double* half(unsigned p) const { return p ? odd() : even(); }
 
+    // The values in storage order (even indices, then odd): for what takes them in any order (a count).
+    std::vector<double>::const_iterator begin() const { return data_.begin(); }
+    std::vector<double>::const_iterator end() const { return data_.end(); }
+
     bool operator==(const ParityArray& o) const { return size_ == o.size_ && data_ == o.data_; }
 
 private:
