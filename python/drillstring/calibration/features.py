@@ -10,13 +10,28 @@ deterministic parts
     viscous damping, together over several speeds).
 phase-free limit-cycle features
     over a stretch at constant drive speed: the mean torque and, where the oscillation is a limit
-    cycle (an amplitude of at least ``LIMIT_CYCLE`` = 5 % of the mean; a smaller one is taken for a
-    fading transient, whose size depends on the history of the record more than on the parameters),
+    cycle (an amplitude of at least ``LIMIT_CYCLE`` = 5 % of the mean over the whole stretch and over its
+    second half, which keeps at least ``SUSTAINED`` = 85 % of the first half's, :func:`limit_cycle`; a
+    smaller one, or one that fades, is taken for a transient, whose size depends on the history of the
+    record more than on the parameters),
     the oscillation amplitude
     ``sqrt(2·(var − noise var))`` (the amplitude of a sinusoid of that variance, with the white
     measurement noise taken out), the period (the first maximum of the autocorrelation after its first
     zero), and, if a downhole speed channel is there, the stuck fraction (samples with ``|ω| < 0.1
     rad/s``).
+
+stick-slip cycles
+    a plateau whose smoothed torque swings over at least ``SLIP_RANGE`` (half) of its mean, with at
+    least ``MIN_SLIPS`` slips, is a stick-slip segment. Each slip is a fall of the 1-s mean torque from
+    above the upper to below the lower of two levels set at 70 % and 30 % of the measured segment's
+    range (:func:`slip_levels`, :func:`slips`); its peak is the torque at which the string broke free,
+    its trough the lowest torque before the next wind-up. Over the cycles: the **break-away torque**
+    (the mean of the upper half of the peaks: the string wound up from rest until the static friction
+    gives, the premature slips of an irregular cycle left out), the **slip trough** (the trough of the
+    slip map, the straight line through the (peak, trough) pairs, at a reference peak: the slip from a
+    given break-away is nearly deterministic while the peaks scatter from cycle to cycle) and the
+    **cycle mean** (the mean torque over whole cycles). These are defined whenever the string sticks
+    and slips, whatever the phase or the number of cycles (:func:`cycle_features`).
 
 The measurement noise variance of a channel is estimated as ``var(diff(x))/2`` over the stretch,
 which is right for white noise on a signal that is smooth at the sampling rate.
@@ -25,7 +40,7 @@ which is right for white noise on a signal that is smooth at the sampling rate.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -34,8 +49,13 @@ MIN_PLATEAU = 8.0  # s: shorter stretches of constant speed hold no usable mean 
 SETTLE = 0.3  # fraction of a plateau left out at its start (transient after a speed change)
 PEAK_SMOOTHING = 1.0  # s: running mean before taking a start-up peak (noise would bias a plain max)
 START_SPEED = 0.05  # rad/s: the drive counts as started above this
-BREAKAWAY_DROP = 0.03  # a start-up peak is a maximum the torque then falls 3 % below
+BREAKAWAY_DROP = 0.03  # a start-up peak is a maximum the torque then falls below by 3 % of the start-up's largest
 LIMIT_CYCLE = 0.05  # an oscillation of at least 5 % of the mean level is a limit cycle, below a fading transient
+SUSTAINED = 0.85  # ... and one whose second half keeps less than 85 % of its first half's amplitude fades
+SLIP_RANGE = 0.5  # a stick-slip segment: the 1-s mean torque spans at least half its mean (full sticks, not a ripple)
+MIN_SLIPS = 3  # ... with at least this many slips
+SLIP_LEVELS = (0.3, 0.7)  # a slip falls from above 70 % to below 30 % of the segment's range (2nd-98th percentile)
+CYCLE_FEATURES = ("breakaway", "slip_trough", "cycle_mean")
 
 
 @dataclass(frozen=True)
@@ -116,6 +136,22 @@ def amplitude(x: np.ndarray) -> float:
     return float(np.sqrt(2.0 * max(np.var(x) - noise_variance(x), 0.0)))
 
 
+def limit_cycle(t: np.ndarray, x: np.ndarray) -> bool:
+    """Whether the oscillation of a stretch is a limit cycle: an amplitude of at least ``LIMIT_CYCLE`` of
+    the mean, over the whole stretch and still over its second half, which is not below ``SUSTAINED``
+    of the first half's (a transient after a speed change fades)."""
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if x.size < 6:
+        return False
+    level = LIMIT_CYCLE * abs(float(np.mean(x)))
+    half = t >= 0.5 * (t[0] + t[-1])
+    early, late = x[~half], x[half]
+    if early.size < 3 or late.size < 3:
+        return False
+    return bool(amplitude(x) >= level and amplitude(late) >= max(level, SUSTAINED * amplitude(early)))
+
+
 def period(t: np.ndarray, x: np.ndarray, max_period: Optional[float] = None) -> float:
     """Dominant period [s]: the first autocorrelation maximum after its first zero (NaN if none).
 
@@ -163,13 +199,16 @@ def running_mean(t: np.ndarray, x: np.ndarray, width: float) -> np.ndarray:
 
 def breakaway_peak(t: np.ndarray, x: np.ndarray, drop: float = BREAKAWAY_DROP) -> float:
     """The break-away peak of a start-up: the first maximum of the smoothed torque after which it falls
-    by ``drop`` (relative); the largest smoothed value if it never falls that much."""
+    by ``drop`` of the largest smoothed torque of the start-up (relative to that, not to the maximum so
+    far: a ripple early in the wind-up, a few percent of a small torque, is no break-away); the largest
+    smoothed value if it never falls that much."""
     s = running_mean(t, x, PEAK_SMOOTHING)
+    fall = drop * float(np.max(np.abs(s))) if s.size else 0.0
     best = -np.inf
     for v in s:
         if v > best:
             best = v
-        elif best > 0 and v < (1.0 - drop) * best:
+        elif best > 0 and v < best - fall:
             return float(best)
     return float(np.max(s))
 
@@ -188,13 +227,14 @@ def segment_features(kind: str, t: np.ndarray, x: np.ndarray, quantity: str) -> 
 
 
 def feature_scale(name: str, value: float, t: np.ndarray, x: np.ndarray, rel_floor: float,
-                  cycle_floor: float) -> float:
+                  cycle_floor: float, part_cycle: bool = True) -> float:
     """How far a feature may differ before it counts as one standard deviation of misfit.
 
     The statistical uncertainty of the measured feature, but never less than ``rel_floor`` of a level
     or peak and ``cycle_floor`` of a limit-cycle feature (amplitude, period, stuck fraction): the
     features of a chaotic record scatter by that much between runs that differ only in phase. The mean
-    over a stretch of oscillation carries the part-cycle error ``amplitude·period/(π·duration)``.
+    over a stretch of oscillation carries the part-cycle error ``amplitude·period/(π·duration)``
+    (unless ``part_cycle`` is false).
     """
     n = max(t.size, 1)
     noise = np.sqrt(max(noise_variance(x), 0.0))
@@ -208,9 +248,105 @@ def feature_scale(name: str, value: float, t: np.ndarray, x: np.ndarray, rel_flo
         per_window = max(PEAK_SMOOTHING / max(float(np.median(np.diff(t))), 1e-12), 1.0)
         return max(rel_floor * max(abs(value), 1e-12), noise / np.sqrt(per_window))
     stat = noise / np.sqrt(n)
-    part_cycle = 0.0
-    if name == "mean":
+    partial = 0.0
+    if name == "mean" and part_cycle:
         p = period(t, x, 0.5 * (t[-1] - t[0]))
         if np.isfinite(p):
-            part_cycle = amplitude(x) * p / (np.pi * max(t[-1] - t[0], 1e-12))
-    return max(rel_floor * max(abs(value), 1e-12), stat, part_cycle)
+            partial = amplitude(x) * p / (np.pi * max(t[-1] - t[0], 1e-12))
+    return max(rel_floor * max(abs(value), 1e-12), stat, partial)
+
+
+# --- stick-slip cycles -------------------------------------------------------------------------------
+def slips(t: np.ndarray, x: np.ndarray, lower: float, upper: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The slips of a torque record: ``(peaks, peak_times, troughs)``.
+
+    On the 1-s running mean, a slip is a fall from above ``upper`` to below ``lower``; its peak is the
+    largest value since the torque last rose above ``upper`` (the break-away), its trough the smallest
+    value before it rises above ``upper`` again (a trough is returned only once that rise is seen, so
+    ``troughs[i]`` follows ``peaks[i]`` and a trailing fall has none). The hysteresis between the two
+    levels keeps noise and partial slips from counting as cycles; a record that starts mid-fall
+    begins with its first full wind-up.
+    """
+    t = np.asarray(t, dtype=float)
+    s = running_mean(t, np.asarray(x, dtype=float), PEAK_SMOOTHING)
+    peaks: List[float] = []
+    times: List[float] = []
+    troughs: List[float] = []
+    state = "start"  # "start" -> "wait" (seen below lower) -> "rise" <-> "fall"
+    best = worst = 0.0
+    at = 0.0
+    for ti, v in zip(t, s):
+        if state == "rise":
+            if v > best:
+                best, at = v, ti
+            if v < lower:
+                peaks.append(best)
+                times.append(at)
+                state, worst = "fall", v
+        elif state == "fall":
+            worst = min(worst, v)
+            if v > upper:
+                troughs.append(worst)
+                state, best, at = "rise", v, ti
+        elif v < lower:
+            state = "wait"
+        elif state == "wait" and v > upper:
+            state, best, at = "rise", v, ti
+    return np.array(peaks), np.array(times), np.array(troughs)
+
+
+def slip_levels(t: np.ndarray, x: np.ndarray) -> Optional[Tuple[float, float]]:
+    """``(lower, upper)`` slip levels if the segment is a stick-slip one (module docstring), else None."""
+    x = np.asarray(x, dtype=float)
+    if x.size < 8:
+        return None
+    s = running_mean(np.asarray(t, dtype=float), x, PEAK_SMOOTHING)
+    a, b = (float(v) for v in np.percentile(s, [2.0, 98.0]))
+    if b - a < SLIP_RANGE * abs(float(np.mean(x))):
+        return None
+    lower, upper = a + SLIP_LEVELS[0] * (b - a), a + SLIP_LEVELS[1] * (b - a)
+    return (lower, upper) if slips(t, x, lower, upper)[0].size >= MIN_SLIPS else None
+
+
+def cycle_features(traces: Sequence[Tuple[np.ndarray, np.ndarray]], lower: float, upper: float,
+                   reference: float) -> Tuple[Dict[str, float], Dict[str, float]]:
+    """Break-away torque, slip trough and cycle mean over the slips of one or more records of a segment.
+
+    ``traces`` are ``(t, x)`` pairs (the measured record, or the model's realisations: their cycles are
+    pooled); records with fewer than two slips are not in the regime and are left out. ``reference``
+    is the peak at which the slip map is read (the measured median peak). Returns ``(values,
+    standard_errors)``; NaN values when no record sticks and slips.
+    """
+    peaks: List[float] = []
+    pairs: List[Tuple[float, float]] = []
+    means: List[float] = []  # per cycle, break-away to break-away
+    spans: List[float] = []
+    for t, x in traces:
+        p, tp, tr = slips(t, x, lower, upper)
+        if p.size < 2:
+            continue
+        peaks.extend(p)
+        pairs.extend(zip(p[:tr.size], tr))
+        for a, b in zip(tp[:-1], tp[1:]):
+            inside = (t >= a) & (t < b)
+            if np.any(inside):
+                means.append(float(np.mean(x[inside])))
+                spans.append(float(b - a))
+    nan = {k: float("nan") for k in CYCLE_FEATURES}
+    if len(peaks) < 2 or len(pairs) < 2:
+        return nan, dict(nan)
+    top = np.sort(peaks)[len(peaks) // 2:]
+    pk, tr = (np.array(v) for v in zip(*pairs))
+    if np.ptp(pk) > 0:
+        slope, level = np.polyfit(pk - reference, tr, 1)
+    else:
+        slope, level = 0.0, float(np.mean(tr))
+    scatter = tr - (level + slope * (pk - reference))
+    values = {"breakaway": float(np.mean(top)), "slip_trough": float(level),
+              "cycle_mean": float(np.average(means, weights=spans))}
+    # standard errors from the cycle-to-cycle scatter
+    errors = {"breakaway": float(np.std(top) / np.sqrt(top.size)),
+              "slip_trough": float(np.std(scatter) / np.sqrt(max(pk.size - 2, 1))),
+              "cycle_mean": float(np.std(means) / np.sqrt(max(len(means) - 1, 1)))}
+    return values, errors
+
