@@ -132,7 +132,8 @@ def add_calibrate_parser(subparsers) -> argparse.ArgumentParser:
         description="Fit parameters of CASE (--fit, any real parameter of `drillstring variables`) to the measured "
                     "--target channels of DATA while the --drive channels drive the model. The default objective "
                     "compares phase-free features (start-up peaks, plateau mean torque, oscillation amplitude and "
-                    "period, stuck fraction) that stay well posed for chaotic stick-slip; --objective trace "
+                    "period, stuck fraction; on a stick-slip stretch the break-away torque, the slip trough and "
+                    "the cycle mean) that stay well posed for chaotic stick-slip; --objective trace "
                     "compares point by point (short deterministic windows only). Writes calibration.json (values, "
                     "standard deviations, identified or not, misfit, evaluations), fitted_case.toml, fit.png and "
                     "misfit.png into --out. See docs/estimation.md.")
@@ -144,8 +145,14 @@ def add_calibrate_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--target", default="topdrive.torque", metavar="NAME[,NAME...]",
                    help="measured outputs to fit (default topdrive.torque; add bit.speed for a downhole channel)")
     p.add_argument("--objective", choices=("features", "trace"), default="features")
-    p.add_argument("--method", choices=("least_squares", "global"), default="least_squares",
-                   help="bounded least squares (default) or differential evolution then least squares")
+    p.add_argument("--method", choices=("auto", "least_squares", "global", "staged"), default="auto",
+                   help="staged (plateaus, then a scan of each parameter, then Gauss-Newton on a central design: "
+                        "for a record with stick-slip), bounded least squares, or differential evolution then "
+                        "least squares; auto (default): staged when the record sticks and slips, else least "
+                        "squares")
+    p.add_argument("--realisations", type=int, default=None, metavar="N",
+                   help="runs per candidate on drives dithered within their resolution, pooled (default 3 when "
+                        "the record sticks and slips, else 1)")
     p.add_argument("--max-evaluations", type=int, default=200, metavar="N", help="simulation budget (default 200)")
     p.add_argument("--profile-points", type=int, default=7, metavar="N",
                    help="points of the misfit profile along each parameter for misfit.png (default 7; 0: none)")
@@ -183,10 +190,13 @@ def run_calibrate(args) -> int:
     names, bounds = _fit_option(args.fit)
     if args.max_evaluations < 1:
         raise UserError(f"--max-evaluations: must be >= 1, got {args.max_evaluations}")
+    if args.realisations is not None and args.realisations < 1:
+        raise UserError(f"--realisations: must be >= 1, got {args.realisations}")
     case, data = _load(args)
     res = calibrate(case, data, names, window=_window(args.window), drive=args.drive, target=args.target,
                     objective=args.objective, method=args.method, bounds=bounds or None,
                     max_evaluations=args.max_evaluations, profile_points=max(args.profile_points, 0),
+                    realisations=args.realisations,
                     serial=args.serial, scheduler=args.scheduler, workers=args.workers, progress=not args.quiet)
     files = res.write(args.out, plot=not args.no_plot)
     if not args.quiet:
