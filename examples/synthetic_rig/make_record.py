@@ -18,6 +18,11 @@ The noise has a fixed seed, so the file is the same on every run. Load it with::
 
 A second, shorter record ``record_plateaus.csv`` (start-up to 120 RPM, plateaus at 120 and 160 RPM,
 no stick-slip) shows what a record without a stick-slip phase cannot tell (docs/estimation.md).
+
+A third, ``record_stick_band.csv``, is the same string under the seeds' stick-band law
+(``side_friction.model = 1``, truth otherwise as truth.toml) over 450 s: start-up to 120 RPM, steady
+plateaus at 120, 240 and again 120 RPM, then 30 RPM, where it sticks and slips; calibrating
+``start_stick_band.toml`` on it gives back mu_s, mu_d and k_t (docs/estimation.md).
 """
 
 from __future__ import annotations
@@ -39,6 +44,21 @@ PLATEAUS = {"times": [0.0, 15.0, 70.0, 75.0], "values": [0.0, 12.566370614359172
                                                         16.755160819145562]}
 
 
+# Start-up to 120 RPM in 15 s, 120 RPM to 60 s, 240 RPM from 65 to 95 s, 120 RPM from 100 to 130 s, then
+# down to 30 RPM (stick-slip) in 5 s, to 450 s.
+STICK_BAND = {"times": [0.0, 15.0, 60.0, 65.0, 95.0, 100.0, 130.0, 135.0, 450.0],
+              "values": [0.0, 12.566370614359172, 12.566370614359172, 25.132741228718345, 25.132741228718345,
+                         12.566370614359172, 12.566370614359172, 3.141592653589793, 3.141592653589793]}
+
+
+def stick_band(truth: ds.Case) -> ds.Case:
+    """The truth under the stick-band law with the programme of record_stick_band.csv."""
+    params = dict(truth.parameters)
+    params["side_friction.model"] = 1
+    return dataclasses.replace(truth, name="synthetic_rig_stick_band", t_end=450.0, analysis_window=None,
+                               parameters=params, inputs={"topdrive.speed_command": STICK_BAND}).validate()
+
+
 def make(case: ds.Case, path: Path, recording: Recording = RECORDING, seed: int = SEED) -> Path:
     truth = case.run()
     return write_rig_csv(rig_record(truth, recording, seed=seed, source=path.name), path, RIG_UNITS)
@@ -50,6 +70,7 @@ def main() -> None:
     plateaus = dataclasses.replace(truth, name="synthetic_rig_plateaus", t_end=110.0, analysis_window=None,
                                    inputs={"topdrive.speed_command": PLATEAUS})
     print("wrote", make(plateaus, HERE / "record_plateaus.csv", dataclasses.replace(RECORDING, gap=None)))
+    print("wrote", make(stick_band(truth), HERE / "record_stick_band.csv"))
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ import drillstring as ds
 from tests.helpers.rig_records import DAMPING, MU_D, MU_S, record
 
 TRUE = {MU_S: 0.45, MU_D: 0.225}
+STICK_BAND_TRUE = {MU_S: 0.45, MU_D: 0.225, DAMPING: 0.1}
 
 
 def test_plateaus_fix_mu_d_within_3_percent_and_leave_mu_s_not_identified():
@@ -32,6 +33,31 @@ def test_plateaus_without_the_start_up_say_nothing_on_mu_s():
                        serial=True, profile_points=0)
     assert res.values[MU_D] == pytest.approx(TRUE[MU_D], rel=0.03)
     assert not res.identified(MU_S) and res.relative_sigma(MU_S) > 0.2
+
+
+def test_stick_band_record_fixes_mu_s_mu_d_and_damping_and_its_plateaus_alone_leave_mu_s_open():
+    # The seeds' stick-band law (side_friction.model 1): 5 Hz surface RPM and torque with the record's
+    # defects, from start values 16 % low in mu_s, 20 % high in mu_d and 30 % low in k_t. The steady
+    # plateaus at 240 and 120 RPM fix mu_d and the damping; the stick-slip at 30 RPM, whose break-away
+    # torque and slip trough are nearly direct measurements of mu_s and (with mu_d) of k_t, fixes mu_s.
+    case, rig = record("stick_band")
+    fit = [MU_S, MU_D, DAMPING]
+    start = {MU_S: 0.38, MU_D: 0.27, DAMPING: 0.07}
+    full = ds.calibrate(case, rig, fit=fit, window=(0.0, 450.0), initial=start, serial=True, profile_points=0)
+    assert full.method == "staged" and any(k.endswith("| breakaway") for k in full.residuals)
+    for name, tol in ((MU_S, 0.03), (MU_D, 0.03), (DAMPING, 0.2)):
+        assert full.values[name] == pytest.approx(STICK_BAND_TRUE[name], rel=tol), name
+        assert abs(full.values[name] - STICK_BAND_TRUE[name]) <= 2.0 * full.sigma[name], name  # σ covers the truth
+    assert full.identified(MU_S) and full.identified(MU_D)
+    # The same record up to the end of its plateaus (the start-up, 120, 240 and 120 RPM): mu_d as well,
+    # but nothing that says which mu_s it was
+    plateaus = ds.calibrate(case, rig, fit=[MU_S, MU_D], window=(0.0, 130.0), initial={MU_S: 0.38, MU_D: 0.27},
+                            serial=True)
+    assert plateaus.method == "least_squares"
+    assert plateaus.values[MU_D] == pytest.approx(STICK_BAND_TRUE[MU_D], rel=0.03) and plateaus.identified(MU_D)
+    assert not plateaus.identified(MU_S)
+    assert abs(plateaus.values[MU_S] - STICK_BAND_TRUE[MU_S]) <= 2.0 * plateaus.sigma[MU_S]
+    assert plateaus.relative_sigma(MU_S) > 3.0 * full.relative_sigma(MU_S)
 
 
 def test_stick_slip_record_fits_mu_d_and_reports_an_honest_mu_s_uncertainty():
@@ -98,7 +124,8 @@ def test_candidates_run_on_a_dask_local_cluster():
     ({"fit": MU_D, "bounds": {MU_D: (-1.0, 0.5)}}, r"leaves its allowed range"),
     ({"fit": MU_D, "initial": {MU_D: 0.0}}, r"give a non-zero start value"),
     ({"fit": MU_D, "objective": "phase"}, r"objective: must be one of features, trace"),
-    ({"fit": MU_D, "method": "newton"}, r"method: must be one of least_squares, global"),
+    ({"fit": MU_D, "method": "newton"}, r"method: must be one of auto, least_squares, global, staged"),
+    ({"fit": MU_D, "realisations": 0}, r"realisations: must be an integer >= 1"),
     ({"fit": MU_D, "target": "bit.torque"}, r"target: the data has no channel 'bit.torque'"),
     ({"fit": MU_D, "window": (0.0, 5.0)}, r"no start-up and no constant-speed plateau|start-up"),
 ])

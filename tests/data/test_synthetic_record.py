@@ -32,3 +32,9 @@ def test_the_script_remakes_the_shipped_files(tmp_path):
 
     made = mod.make(ds.load_case(EXAMPLE / "truth.toml"), tmp_path / "record.csv")
     assert made.read_bytes() == (EXAMPLE / "record.csv").read_bytes()
+    band = mod.make(mod.stick_band(ds.load_case(EXAMPLE / "truth.toml")), tmp_path / "record_stick_band.csv")
+    assert band.read_bytes() == (EXAMPLE / "record_stick_band.csv").read_bytes()
+    start = ds.load_case(EXAMPLE / "start_stick_band.toml")  # the stick-band start differs only in its guesses
+    truth = mod.stick_band(ds.load_case(EXAMPLE / "truth.toml"))
+    differ = {k for k in truth.parameters if truth.parameters[k] != start.parameters.get(k)}
+    assert differ == {"side_friction.static_coefficient", "side_friction.dynamic_coefficient", "damping.viscous"}
