@@ -963,7 +963,7 @@ def _gauss_newton(u: np.ndarray, lower: np.ndarray, upper: np.ndarray, residuals
         u = new
         if small:
             d = np.maximum(0.5 * d, GN_STEP[1])
-    return u, J, a, f"; stage 3 (Gauss-Newton on a central design): {it} iterations"
+    return u, J, a, f"stage 3 (Gauss-Newton on a central design): {it} iterations"
 
 
 def _confidence_set(cache: Mapping[Tuple[float, ...], np.ndarray], u: np.ndarray, cost: float, m: int,
