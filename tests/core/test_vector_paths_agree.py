@@ -16,6 +16,8 @@ import sys
 
 import pytest
 
+from tests.helpers.platforms import ISA_ORDER, machine_isa
+
 RUNNER = r"""
 import hashlib, json, sys
 import numpy as np
@@ -51,7 +53,6 @@ for name, (params, inputs, extra) in cases.items():
 json.dump(out, sys.stdout)
 """
 
-ORDER = ["portable", "avx2", "avx512"]
 
 
 def run_with(isa: str | None) -> dict:
@@ -69,17 +70,6 @@ def best() -> dict:
     return run_with(None)
 
 
-def machine_isa() -> str:
-    """The best path the CPU offers, from the kernel's view of its flags (x86-64 Linux)."""
-    flags: set[str] = set()
-    with open("/proc/cpuinfo") as info:
-        for line in info:
-            if line.startswith("flags"):
-                flags = set(line.split(":", 1)[1].split())
-                break
-    return "avx512" if "avx512f" in flags else "avx2" if "avx2" in flags else "portable"
-
-
 @pytest.mark.skipif(platform.machine() not in ("x86_64", "AMD64") or not os.path.exists("/proc/cpuinfo"),
                     reason="the CPU's flags are read from /proc/cpuinfo on x86-64 Linux")
 def test_the_default_path_is_the_best_the_machine_has(best):
@@ -90,7 +80,7 @@ def test_the_default_path_is_the_best_the_machine_has(best):
 def test_every_vector_path_gives_the_same_bits(best, isa):
     got = run_with(isa)
     # A path above what the machine supports gives the best it has.
-    expected_isa = ORDER[min(ORDER.index(isa), ORDER.index(best["isa"]))]
+    expected_isa = ISA_ORDER[min(ISA_ORDER.index(isa), ISA_ORDER.index(best["isa"]))]
     assert got["isa"] == expected_isa
     for name in best:
         if name != "isa":

@@ -26,7 +26,8 @@ from numpy.lib.recfunctions import structured_to_unstructured
 
 import drillstring.fmu as dfmu
 from tests.helpers.fmpy_remoting import simulate_remotely, wine64_directory
-from tests.helpers.platforms import Unpacked, build_master, max_relative_difference, require, run, wine_environment
+from tests.helpers.platforms import (ISA_ORDER, Unpacked, build_master, machine_isa, max_relative_difference, require, run,
+                                     wine_environment)
 from tests.helpers.physics import SALDIVAR_MONDIE
 
 CROSS = ("x86_64-windows", "aarch64-linux")
@@ -122,17 +123,8 @@ def test_every_other_model_runs_on_every_platform(model, platform, masters, wine
 # The x86-64 binaries choose their vector path at run time (cpp/src/clones.hpp: function pointers picked from
 # the CPU's features, in every binary format, zig's and mingw's builds included); DRILLSTRING_ISA asks for a
 # lower one. Every path gives the same bits, and the FMU's log says which one ran.
-ISA_ORDER = ("portable", "avx2", "avx512")
 
 
-def machine_isa():
-    flags = set()
-    with open("/proc/cpuinfo") as info:
-        for line in info:
-            if line.startswith("flags"):
-                flags = set(line.split(":", 1)[1].split())
-                break
-    return "avx512" if "avx512f" in flags else "avx2" if "avx2" in flags else "portable"
 
 
 @pytest.mark.parametrize("platform", ("x86_64-linux", "x86_64-windows"))

@@ -170,3 +170,17 @@ def elf_symbols(path: Path) -> Tuple[List[str], List[str]]:
         if len(parts) >= 4 and "*UND*" not in line and parts[1] in ("g", "w", "u"):
             exported.append(parts[-1])
     return exported, sorted(versions, key=lambda v: tuple(int(x) for x in v[6:].split(".")))
+
+
+ISA_ORDER = ("portable", "avx2", "avx512")
+
+
+def machine_isa() -> str:
+    """The best vector path the CPU offers, from the kernel's view of its flags (x86-64 Linux)."""
+    flags: set = set()
+    with open("/proc/cpuinfo") as info:
+        for line in info:
+            if line.startswith("flags"):
+                flags = set(line.split(":", 1)[1].split())
+                break
+    return "avx512" if "avx512f" in flags else "avx2" if "avx2" in flags else "portable"
