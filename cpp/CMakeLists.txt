@@ -6,6 +6,7 @@ add_library(drillstring_core STATIC
   src/wave.cpp
   src/boundary.cpp
   src/simulator.cpp
+  src/string_sums.cpp
   src/state.cpp
   src/run.cpp
   src/modes.cpp

@@ -16,7 +16,11 @@ namespace drillstring {
 
 Simulator::Simulator(Parameters p, double start_time)
     : params_(std::move(p)), grid_(build_grid(params_)), bit_law_(make_bit_law(params_)) {
-    if (params_.axial_enabled) agrid_ = build_axial_grid(params_, grid_.dt);
+    sum_weights_ = sum_weights(grid_.seg_impedance, grid_.node_viscous);
+    if (params_.axial_enabled) {
+        agrid_ = build_axial_grid(params_, grid_.dt);
+        axial_sum_weights_ = sum_weights(agrid_.seg_impedance, agrid_.node_viscous);
+    }
     if (coupled_friction()) {
         coupling_ = build_friction_coupling(params_, grid_, agrid_);
         cross_on_axial_.resize(agrid_.nodes());
@@ -45,7 +49,8 @@ Simulator::Simulator(const Simulator& o)
       areaction_(o.areaction_), areaction_sum_(o.areaction_sum_), axial_shift_(o.axial_shift_), buoyed_weight_(o.buoyed_weight_),
       coupling_(o.coupling_), cross_on_axial_(o.cross_on_axial_), cross_on_torsion_(o.cross_on_torsion_),
       torsion_contact_(o.torsion_contact_), torsion_scratch_(o.torsion_scratch_), axial_scratch_(o.axial_scratch_),
-      well_(o.well_), well_weight_on_bit_(o.well_weight_on_bit_) {}
+      well_(o.well_), well_weight_on_bit_(o.well_weight_on_bit_), sum_weights_(o.sum_weights_),
+      axial_sum_weights_(o.axial_sum_weights_) {}
 
 Simulator& Simulator::operator=(const Simulator& o) {
     if (this != &o) {
@@ -140,32 +145,14 @@ double Simulator::interior_side_friction(std::size_t j) const {
 }
 
 void Simulator::add_string_sums(bool side_friction, bool wave_energy, double& friction, double& energy) const {
-    const std::size_t n = grid_.segments;
-    // Before step 2 some nodes have no update yet (no reaction): node by node.
-    const bool by_node = side_friction && state_.step < 2;
-    if (by_node)
-        for (std::size_t j = 1; j < n; ++j) friction += interior_side_friction(j);
-    const bool f = side_friction && !by_node, e = wave_energy;
-    if (!f && !e) return;
-    // One sweep for both sums, each still added in node order, the nodes taken in pairs (fresh, not fresh)
-    // so that no node needs the parity test: the two running sums overlap instead of each waiting on its
-    // own loop. In locals: stores through the references would put each addition through memory.
-    double fr = friction, en = energy;
-    auto energy_of = [&](std::size_t j) { return waves_[j] * waves_[j] / (2.0 * grid_.seg_impedance[j]); };
-    auto node = [&](std::size_t j, bool fresh) {
-        if (f) fr += interior_side_friction(j, fresh);
-        if (e) en += energy_of(j);
-    };
-    if (e) en += energy_of(0);
-    std::size_t j = 1;
-    if (j < n && !active_at(j, state_.step)) node(j++, false);
-    for (; j + 1 < n; j += 2) {
-        node(j, true);
-        node(j + 1, false);
+    if (side_friction) {
+        if (state_.step < 2) {  // some nodes have no update yet (no reaction): node by node
+            for (std::size_t j = 1; j < grid_.segments; ++j) friction += interior_side_friction(j);
+        } else {
+            friction += interior_friction_sum(waves_, speed_, sum_weights_, state_.step);
+        }
     }
-    if (j < n) node(j, true);
-    friction = fr;
-    energy = en;
+    if (wave_energy) energy += wave_energy_sum(waves_, sum_weights_);
 }
 
 void Simulator::torsion_as_cross(std::int64_t step) {
@@ -485,9 +472,8 @@ Outputs Simulator::outputs(const OutputSums& sums) const {
     // updates of its end nodes: dt·c²/(2ζ) (rigid rotation: ½·ζ·dt·Ω², the segment's inertia ζ·dt).
     add_string_sums(sums.side_friction_torque, sums.string_energy, friction, energy);
     energy *= grid_.dt;
-    // The nodes at rest, ends included (a count: in any order, so std::count's vectorised one).
-    const std::size_t stuck =
-        sums.string_stuck_fraction ? static_cast<std::size_t>(std::count(speed_.begin(), speed_.end(), 0.0)) : 0;
+    // The nodes at rest, ends included (a count: in any order, so a vectorised one).
+    const std::size_t stuck = sums.string_stuck_fraction ? count_zeros(speed_) : 0;
     // A lumped inertia under the trapezoidal rule over its update interval h stores ½·I·(ω + u·h/(2I))², u
     // the torque driving it through the waves: the energy its discretisation conserves exactly (its
     // wave-digital form).
@@ -510,9 +496,7 @@ Outputs Simulator::outputs(const OutputSums& sums) const {
         o.bit_rate_of_penetration = aspeed_.back();
         o.bit_depth = a.bit_position;
         o.bit_cutting_delay = a.cutting_delay;
-        double e = 0.0;
-        if (sums.axial_energy)
-            for (std::size_t j = 0; j < agrid_.segments; ++j) e += awaves_[j] * awaves_[j] / (2.0 * agrid_.seg_impedance[j]);
+        const double e = sums.axial_energy ? wave_energy_sum(awaves_, axial_sum_weights_) : 0.0;
         o.axial_energy = e * grid_.dt;
         o.side_friction_axial_force = a.side_friction;
     } else {

@@ -16,6 +16,7 @@
 #include "io_types.hpp"
 #include "parameters.hpp"
 #include "state.hpp"
+#include "string_sums.hpp"
 #include "boundary.hpp"
 #include "wave.hpp"
 #include "well_friction.hpp"
@@ -133,8 +134,8 @@ private:
     double sent_down(std::size_t j, bool fresh) const;
     double sent_up(std::size_t j, bool fresh) const;
     double interior_side_friction(std::size_t j, bool fresh) const;
-    // outputs(): adds the interior nodes' side friction and the segments' c²/(2ζ) to the totals, each in node
-    // order (only those asked for).
+    // outputs(): adds the interior nodes' side friction and the segments' c²/(2ζ) to the totals (only those
+    // asked for), summed by parity in vector lanes (cpp/src/string_sums.hpp).
     void add_string_sums(bool side_friction, bool wave_energy, double& friction, double& energy) const;
     // cross_on_axial_ of the axial nodes active at step n from the torsional state at the start of the step;
     // cross_on_torsion_ of the torsional nodes active at step n from the axial state just stepped.
@@ -163,6 +164,8 @@ private:
     double well_weight_on_bit_ = 0.0;  // the weight on bit of the static tension in the capacities (axial off)
     double static_weight_on_bit() const;  // the bit's weight in the static picture (as outputs() reports it)
     void refresh_well_friction();
+    // ζ, 2ζ and the viscous coefficients by parity, for the sums of outputs() (string_sums.hpp).
+    SumWeights sum_weights_, axial_sum_weights_;
     void check_state(const State& s) const;  // set_state's checks (state_checks.cpp)
     void check_finite_ends() const;          // DivergenceError if a step left an end or axial total non-finite
 };
