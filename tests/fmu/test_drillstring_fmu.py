@@ -202,8 +202,8 @@ def bits(values):
 def test_any_outputs_read_in_any_order_are_those_of_reading_all(unpacked, version):
     """The FMU computes the outputs that sum over the string only once asked for: reading a few outputs, a
     sum for the first time, or all of them in another order gives the same bits as reading every output at
-    every point, also after an input change in a step shorter than dt (step n's outputs keep the inputs they
-    were first read with) and across get/set state."""
+    every point, also after an input change in a step shorter than dt (step n's outputs keep the inputs it
+    was stepped with) and across get/set state."""
     params, inputs = case(0, 1)  # motor torque: the top's side friction and the energy depend on the input
     h = 0.001  # shorter than dt: most doSteps take no internal step
     dt = _core.Core(params).dt

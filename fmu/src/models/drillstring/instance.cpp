@@ -52,6 +52,36 @@ unsigned sum_bits(const VariableInfo& v) {
     return 0;
 }
 
+// The position of an Outputs field among its doubles (Outputs holds doubles only).
+std::size_t field_index(double Outputs::*field) {
+    static const Outputs probe{};
+    const auto bytes = reinterpret_cast<const char*>(&(probe.*field)) - reinterpret_cast<const char*>(&probe);
+    return static_cast<std::size_t>(bytes) / sizeof(double);
+}
+
+// Per value reference: whether it is a Real output, the index of its Outputs field and its sum bit, so that a
+// get of many outputs looks each one up once.
+struct OutputSlot {
+    bool output = false;
+    std::size_t index = 0;
+    unsigned sum = 0;
+};
+
+const std::vector<OutputSlot>& output_slots() {
+    static const std::vector<OutputSlot> slots = [] {
+        std::vector<OutputSlot> t;
+        for (std::size_t i = 0; i < variable_count(); ++i) {
+            const VariableInfo& v = variable_table()[i];
+            if (v.causality != Causality::Output || v.type != VarType::Real) continue;
+            const std::uint32_t vr = value_reference(i);
+            if (t.size() <= vr) t.resize(vr + 1);
+            t[vr] = {true, field_index(v.output), sum_bits(v)};
+        }
+        return t;
+    }();
+    return slots;
+}
+
 OutputSums to_sums(unsigned bits) {
     OutputSums s;
     for (unsigned i = 0; i < std::size(kSums); ++i) s.*kSums[i].flag = (bits >> i) & 1u;
@@ -100,9 +130,24 @@ bool same_parameters(const Parameters& a, const Parameters& b) {
 using Writer = ByteWriter;
 using Reader = ByteReader;
 
-// Format 4: the checked framing of fmi/instance_base.hpp (length, checksum, model identifier); since 4 with
-// the tally keys of the sections and the well (survey and hole intervals).
-constexpr StateFormat kStateFormat{"DSFMUST", 4, kModelIdentifier};
+// Format 5: the checked framing of fmi/instance_base.hpp (length, checksum, model identifier); since 4 with
+// the tally keys of the sections and the well (survey and hole intervals); since 5 with the inputs step n's
+// outputs are those of.
+constexpr StateFormat kStateFormat{"DSFMUST", 5, kModelIdentifier};
+
+// The inputs of the variable table in its order, each checked as setting it checks it.
+void write_inputs(Writer& w, const Inputs& in) {
+    for (double Inputs::*f : input_fields()) w.f64(in.*f);
+}
+
+Inputs read_inputs(Reader& r) {
+    Inputs in;
+    for (std::size_t i = 0; i < variable_count(); ++i) {
+        const VariableInfo& v = variable_table()[i];
+        if (v.causality == Causality::Input) set_input(in, v, r.f64());
+    }
+    return in;
+}
 
 std::size_t parameter_count() {
     std::size_t n = 0;
@@ -210,6 +255,7 @@ struct Instance::Snapshot {
     Parameters sim_params;  // the parameters the simulator was built with (case geometry applied)
     std::uint64_t grid_key = 0;
     State core;
+    Inputs lo_inputs;  // the inputs step n was stepped with (its outputs')
     double remainder = 0.0;
 };
 
@@ -292,7 +338,9 @@ void Instance::exit_initialization() {
     std::unique_ptr<Simulator> sim = trial_ ? std::move(trial_) : build_simulator();
     sim->set_inputs(inputs_);
     sim_ = std::move(sim);
+    lo_inputs_ = inputs_;
     ahead_.reset();
+    held_.reset();
     ahead_valid_ = false;
     set_remainder(0.0);
     invalidate_outputs();
@@ -324,8 +372,9 @@ void Instance::do_step(double t, double h) {
     if (!same_inputs(sim_->inputs(), inputs_)) {
         sim_->set_inputs(inputs_);
         ahead_valid_ = false;
-        hi_.valid = false;
+        hi_out().valid = false;  // step n's outputs keep lo_inputs_
     }
+    point_valid_ = false;  // a new communication point
     // Internal steps ending at or before the new communication point.
     double r = remainder_ + h;
     const double q = std::floor(r / dt + 1e-9);
@@ -337,8 +386,8 @@ void Instance::do_step(double t, double h) {
         if (ahead_valid_) {
             // The look-ahead is exactly the next step with these inputs: take it instead of recomputing it.
             std::swap(sim_, ahead_);
-            std::swap(lo_, hi_);
-            hi_.valid = false;
+            lo_at_ ^= 1u;
+            hi_out().valid = false;
             ahead_valid_ = false;
             --k;
         }
@@ -347,6 +396,7 @@ void Instance::do_step(double t, double h) {
             invalidate_outputs();
             ahead_valid_ = false;
         }
+        lo_inputs_ = inputs_;
     }
     set_remainder(r);
 }
@@ -365,7 +415,9 @@ void Instance::reset() {
     stop_defined_ = false;
     stop_time_ = 0.0;
     sim_.reset();
+    lo_inputs_ = Inputs{};
     ahead_.reset();
+    held_.reset();
     ahead_valid_ = false;
     trial_.reset();
     set_remainder(0.0);
@@ -412,7 +464,7 @@ const Simulator& Instance::output_simulator() const {
 }
 
 void Instance::invalidate_outputs() const {
-    lo_.valid = hi_.valid = false;
+    lo_out().valid = hi_out().valid = point_valid_ = false;
 }
 
 // `out` computed from `sim` with the sums read so far; outputs it had already stay as they were.
@@ -423,7 +475,6 @@ void Instance::complete(StepOutputs& out, const Simulator& sim) const {
             if ((read_sums_ & ~out.sums) >> i & 1u) out.values.*kSums[i].output = fresh.*kSums[i].output;
     } else {
         out.values = fresh;
-        out.inputs = sim.inputs();
         out.valid = true;
     }
     out.sums = read_sums_;
@@ -431,17 +482,20 @@ void Instance::complete(StepOutputs& out, const Simulator& sim) const {
 
 const Outputs& Instance::compute_lo(unsigned sums) const {
     read_sums_ |= sums;
-    if (lo_.valid && !same_inputs(lo_.inputs, sim_->inputs())) {
-        // A doStep without an internal step has given the simulator new inputs since these outputs were
-        // computed: they stay those of the inputs then (step n's outputs depend on the inputs held), and so
-        // do the sums added now.
-        Simulator then(*sim_);
-        then.set_inputs(lo_.inputs);
-        complete(lo_, then);
+    if (same_inputs(lo_inputs_, sim_->inputs())) {
+        complete(lo_out(), *sim_);
     } else {
-        complete(lo_, *sim_);
+        // A doStep without an internal step has given the simulator new inputs (for the look-ahead): step n's
+        // outputs stay those of the inputs it was stepped with, whenever they are first computed.
+        if (held_) {
+            held_->copy_state_from(*sim_);  // a state of this instance's own: no checks needed
+        } else {
+            held_ = std::make_unique<Simulator>(*sim_);
+        }
+        held_->set_inputs(lo_inputs_);
+        complete(lo_out(), *held_);
     }
-    return lo_.values;
+    return lo_out().values;
 }
 
 const Outputs& Instance::compute_hi(unsigned sums) const {
@@ -455,25 +509,40 @@ const Outputs& Instance::compute_hi(unsigned sums) const {
         ahead_->step();
         ahead_valid_ = true;
     }
-    complete(hi_, *ahead_);  // hi_ is dropped whenever ahead_ is
-    return hi_.values;
+    complete(hi_out(), *ahead_);  // hi is dropped whenever ahead_ is
+    return hi_out().values;
 }
 
 inline const Outputs& Instance::lo(unsigned sums) const {
-    return lo_.valid && !(sums & ~lo_.sums) ? lo_.values : compute_lo(sums);
+    return lo_out().valid && !(sums & ~lo_out().sums) ? lo_out().values : compute_lo(sums);
 }
 
 inline const Outputs& Instance::hi(unsigned sums) const {
-    return hi_.valid && !(sums & ~hi_.sums) ? hi_.values : compute_hi(sums);
+    return hi_out().valid && !(sums & ~hi_out().sums) ? hi_out().values : compute_hi(sums);
+}
+
+void Instance::compute_point(unsigned sums) const {
+    static_assert(sizeof(Outputs) == Instance::kOutputValues * sizeof(double), "Outputs: doubles only");
+    const Outputs& lo_values = lo(sums);
+    double a[kOutputValues];
+    std::memcpy(a, &lo_values, sizeof a);
+    if (fraction_ < 1e-9) {
+        std::memcpy(point_, a, sizeof a);
+        point_sums_ = lo_out().sums;
+    } else {
+        double b[kOutputValues];
+        std::memcpy(b, &hi(sums), sizeof b);  // leaves lo as it is
+        for (std::size_t i = 0; i < kOutputValues; ++i) point_[i] = a[i] + fraction_ * (b[i] - a[i]);
+        point_sums_ = lo_out().sums & hi_out().sums;
+    }
+    point_valid_ = true;
 }
 
 inline double Instance::output_value(const VariableInfo& v) const {
     if (!sim_) return get_output(output_simulator().outputs(), v);
     const unsigned sums = sum_bits(v);
-    const double a = lo(sums).*v.output;
-    if (fraction_ < 1e-9) return a;
-    const double b = hi(sums).*v.output;
-    return a + fraction_ * (b - a);
+    if (!point_valid_ || (sums & ~point_sums_)) compute_point(sums);
+    return point_[field_index(v.output)];
 }
 
 double Instance::get_float(std::uint32_t vr) const {
@@ -485,7 +554,21 @@ double Instance::get_float(std::uint32_t vr) const {
 }
 
 void Instance::get_floats(const std::uint32_t* vr, std::size_t n, double* values) const {
-    for (std::size_t k = 0; k < n; ++k) values[k] = get_float(vr[k]);
+    const std::vector<OutputSlot>& table = output_slots();
+    const OutputSlot* slots = table.data();
+    const std::size_t count = table.size();
+    const bool stepping = static_cast<bool>(sim_);
+    if (stepping) {
+        // The point's outputs once, with every sum asked for here, then copied out.
+        unsigned sums = 0;
+        for (std::size_t k = 0; k < n; ++k)
+            if (vr[k] < count) sums |= slots[vr[k]].sum;
+        if (!point_valid_ || (sums & ~point_sums_)) compute_point(sums);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t r = vr[k];
+        values[k] = stepping && r < count && slots[r].output ? point_[slots[r].index] : get_float(r);
+    }
 }
 
 double Instance::get_any_float(std::uint32_t vr) const {
@@ -592,6 +675,7 @@ Instance::SnapshotPtr Instance::get_state() const {
         s->sim_params = sim_->parameters();
         s->grid_key = sim_->grid_key();
         s->core = sim_->state();
+        s->lo_inputs = lo_inputs_;
         s->remainder = remainder_;
     }
     return s;
@@ -615,8 +699,10 @@ void Instance::set_state(const Snapshot& s) {
         ahead_.reset();
     }
     ahead_valid_ = false;
+    held_.reset();
     trial_.reset();
     invalidate_outputs();
+    lo_inputs_ = s.lo_inputs;
     mode_ = s.mode;
     params_ = s.params;
     case_file_ = s.case_file;
@@ -631,10 +717,7 @@ std::vector<std::uint8_t> Instance::serialize(const Snapshot& s) const {
     Writer w;
     write_parameters(w, s.params);
     w.str(s.case_file);
-    for (std::size_t i = 0; i < variable_count(); ++i) {
-        const VariableInfo& v = variable_table()[i];
-        if (v.causality == Causality::Input) w.f64(get_input(s.inputs, v));
-    }
+    write_inputs(w, s.inputs);
     w.f64(s.start_time);
     w.u8(s.stop_defined ? 1 : 0);
     w.f64(s.stop_time);
@@ -644,6 +727,7 @@ std::vector<std::uint8_t> Instance::serialize(const Snapshot& s) const {
         w.u64(s.grid_key);
         const std::vector<std::uint8_t> core = drillstring::serialize(s.core, s.grid_key);
         w.bytes(core.data(), core.size());
+        write_inputs(w, s.lo_inputs);
         w.f64(s.remainder);
     }
     return frame_state(kStateFormat, instantiation_token(), s.mode, w.out);
@@ -659,10 +743,7 @@ Instance::SnapshotPtr Instance::deserialize(const std::uint8_t* data, std::size_
     s->mode = framed.mode;
     s->params = read_parameters(r);
     s->case_file = r.str();
-    for (std::size_t i = 0; i < variable_count(); ++i) {
-        const VariableInfo& v = variable_table()[i];
-        if (v.causality == Causality::Input) set_input(s->inputs, v, r.f64());
-    }
+    s->inputs = read_inputs(r);
     s->start_time = r.f64();
     s->stop_defined = read_state_flag(r, "stopTimeDefined");
     s->stop_time = r.f64();
@@ -674,6 +755,7 @@ Instance::SnapshotPtr Instance::deserialize(const std::uint8_t* data, std::size_
         s->grid_key = r.u64();
         const std::vector<std::uint8_t> core = r.bytes();
         s->core = drillstring::deserialize(core.data(), core.size(), s->grid_key);
+        s->lo_inputs = read_inputs(r);
         s->remainder = r.f64();
         if (s->core.start_time != s->start_time)
             throw StateError("the serialized FMU state's simulator starts at " + g17(s->core.start_time) +

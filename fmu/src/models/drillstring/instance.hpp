@@ -8,16 +8,19 @@
 // the largest t0 + n·dt ≤ t), with the inputs held over the communication step.
 //
 // Outputs between internal steps. When r > 0 the outputs are interpolated linearly between step n and
-// step n + 1, as drillstring::run does for its samples. Step n + 1 is a look-ahead computed on demand from
-// the state at step n (whose inputs are those of the last doStep), so it is a pure function of the core
-// State: the FMU state (core State + r + bookkeeping) restores the outputs exactly. When the next doStep
-// is taken with the same inputs, the look-ahead becomes the real step instead of being recomputed.
+// step n + 1, as drillstring::run does for its samples. Step n's outputs are those of the inputs held over
+// the internal step that reached it (kept with the FMU state: a doStep without an internal step does not
+// change them); step n + 1 is a look-ahead computed on demand from the state at step n with the inputs of
+// the last doStep. Both are pure functions of the FMU state (core State, those inputs, r), so the outputs
+// depend on the doStep and input sequence only, not on what was read when nor on a state restore. When the
+// next doStep is taken with the same inputs, the look-ahead becomes the real step instead of being
+// recomputed.
 //
 // Outputs on demand. The outputs of step n and n + 1 are computed at the first get that needs them and kept
 // until the state moves; the outputs that sum over the string (OutputSums: side friction, stuck fraction,
 // energies, O(N) each) only once some get has asked for them, and from then on with every step's outputs
 // (a master reads the same outputs at each point). A sum is the same number whichever other outputs are
-// computed with it.
+// computed with it. The interpolated values at the communication point are computed once, at its first get.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -95,6 +98,7 @@ private:
     const Outputs& hi(unsigned sums) const;
     const Outputs& compute_lo(unsigned sums) const;  // lo and hi when not at hand
     const Outputs& compute_hi(unsigned sums) const;
+    void compute_point(unsigned sums) const;  // point_ with at least the sums of `sums`
     double get_any_float(std::uint32_t vr) const;  // get_float of every kind of variable
     void invalidate_outputs() const;
     void set_remainder(double r);
@@ -109,17 +113,29 @@ private:
     std::unique_ptr<Simulator> sim_;  // from exitInitializationMode on
     double remainder_ = 0.0;          // communication time = sim_->time() + remainder_
     double fraction_ = 0.0;           // remainder_ / dt: the interpolation weight of step n + 1
+    Inputs lo_inputs_;                // the inputs held over the internal step that reached step n
     mutable std::unique_ptr<Simulator> ahead_;  // sim_ advanced by one step (look-ahead)
     mutable bool ahead_valid_ = false;
+    mutable std::unique_ptr<Simulator> held_;   // sim_ with lo_inputs_, when the last doStep changed them
     mutable std::unique_ptr<Simulator> trial_;  // initialization mode: outputs before exit
-    // The outputs of one step as computed: with the sums of `sums`, by a simulator holding `inputs`.
+    // The outputs of one step as computed: with the sums of `sums`.
     struct StepOutputs {
         Outputs values;
         unsigned sums = 0;
-        Inputs inputs;
         bool valid = false;
     };
-    mutable StepOutputs lo_, hi_;
+    // The outputs of step n (lo) and n + 1 (hi): steps_[lo_at_] and the other, so that the look-ahead taking
+    // the next step turns hi into lo without a copy.
+    mutable StepOutputs steps_[2];
+    mutable unsigned lo_at_ = 0;
+    StepOutputs& lo_out() const { return steps_[lo_at_]; }
+    StepOutputs& hi_out() const { return steps_[lo_at_ ^ 1u]; }
+    // The outputs interpolated at the communication point, as an array of the Outputs fields (the sums of
+    // point_sums_), while point_valid_.
+    static constexpr std::size_t kOutputValues = sizeof(Outputs) / sizeof(double);
+    mutable double point_[kOutputValues] = {};
+    mutable unsigned point_sums_ = 0;
+    mutable bool point_valid_ = false;
     void complete(StepOutputs& out, const Simulator& sim) const;
     mutable unsigned read_sums_ = 0;  // the sums some get has asked for
     mutable std::string string_value_;
