@@ -53,10 +53,10 @@ DS_KERNEL void count_zeros_kernel(const double* __restrict x, std::size_t n, std
 DS_DISPATCHED(count_zeros, (const double* x, std::size_t n, std::size_t* out), (x, n, out))
 
 // The streams of m interior nodes j of one parity, by the index i of node j in its half: the lattice slots
-// j − 1 (above) and j (below), the speeds of nodes j − 1, j, j + 1, ζ and 2ζ of segments j − 1 and j, node j's
+// j − 1 (above) and j (below), the speeds of nodes j − 1, j, j + 1, ζ of segments j − 1 and j, node j's
 // viscous coefficient.
 struct FrictionStreams {
-    const double *c_above, *c_below, *w_above, *w, *w_below, *z_above, *z_below, *two_z_above, *two_z_below, *viscous;
+    const double *c_above, *c_below, *w_above, *w, *w_below, *z_above, *z_below, *viscous;
 };
 
 // Nodes active at the last step: above/below are the waves they sent (Simulator::interior_side_friction with
@@ -69,10 +69,12 @@ DS_KERNEL double fresh_friction(const FrictionStreams& f, std::size_t i) {
 }
 
 // The other nodes: what they sent, recovered from the waves their neighbours turned since (fresh = false).
+// 2ζ·ω as ζ·ω doubled: the same number (a factor 2 is exact), one stream fewer.
 DS_KERNEL double settled_friction(const FrictionStreams& f, std::size_t i) {
     const double w = f.w[i];
-    const double above = (f.c_above[i] - f.two_z_above[i] * f.w_above[i]) + f.z_above[i] * w;
-    const double below = (f.c_below[i] + f.two_z_below[i] * f.w_below[i]) - f.z_below[i] * w;
+    const double za = f.z_above[i] * f.w_above[i], zb = f.z_below[i] * f.w_below[i];
+    const double above = (f.c_above[i] - (za + za)) + f.z_above[i] * w;
+    const double below = (f.c_below[i] + (zb + zb)) - f.z_below[i] * w;
     return above - below - f.viscous[i] * w;
 }
 
@@ -108,18 +110,18 @@ std::size_t count_zeros(const ParityArray& x) {
 }
 
 SumWeights sum_weights(const std::vector<double>& seg_impedance, const std::vector<double>& node_viscous) {
-    std::vector<double> two_z(seg_impedance.size());
-    for (std::size_t j = 0; j < two_z.size(); ++j) two_z[j] = 2.0 * seg_impedance[j];  // exact
-    SumWeights k{ParityArray(seg_impedance), ParityArray(two_z), ParityArray(node_viscous), {}};
-    const std::size_t n = two_z.size();
+    SumWeights k{ParityArray(seg_impedance), ParityArray(node_viscous), {}};
+    const std::size_t n = seg_impedance.size();
     for (unsigned p = 0; p < 2; ++p) {
-        const double* z = k.two_impedance.half(p);
+        const double* z = k.impedance.half(p);
         const std::size_t m = p ? n / 2 : (n + 1) / 2;
-        for (std::size_t i = 0; i < m; ++i)
-            if (k.runs[p].empty() || k.runs[p].back().two_impedance != z[i])
-                k.runs[p].push_back({i, i + 1, z[i]});
+        for (std::size_t i = 0; i < m; ++i) {
+            const double two_z = 2.0 * z[i];  // exact
+            if (k.runs[p].empty() || k.runs[p].back().two_impedance != two_z)
+                k.runs[p].push_back({i, i + 1, two_z});
             else
                 k.runs[p].back().end = i + 1;
+        }
     }
     return k;
 }
@@ -143,9 +145,8 @@ double interior_friction_sum(const ParityArray& c, const ParityArray& w, const S
         const std::size_t j0 = p ? 1 : 2;  // the first interior node of parity p
         if (n < j0 + 1) continue;
         const std::size_t m = (n - 1 - j0) / 2 + 1;
-        const FrictionStreams f{at(c, j0 - 1),         at(c, j0),         at(w, j0 - 1), at(w, j0),
-                                at(w, j0 + 1),         at(k.impedance, j0 - 1), at(k.impedance, j0),
-                                at(k.two_impedance, j0 - 1), at(k.two_impedance, j0), at(k.viscous, j0)};
+        const FrictionStreams f{at(c, j0 - 1), at(c, j0), at(w, j0 - 1), at(w, j0), at(w, j0 + 1),
+                                at(k.impedance, j0 - 1), at(k.impedance, j0), at(k.viscous, j0)};
         (p == fresh ? fresh_friction_half : settled_friction_half)(f, m, &sum[p]);
     }
     return sum[0] + sum[1];

@@ -19,10 +19,10 @@ struct ImpedanceRun {
     double two_impedance;  // 2ζ
 };
 
-// The constants the sums read, by parity like the lattice: ζ and 2ζ per segment, the viscous coefficient
-// per node, and each half's runs of one impedance.
+// The constants the sums read, by parity like the lattice: ζ per segment, the viscous coefficient per node,
+// and each half's runs of one impedance.
 struct SumWeights {
-    ParityArray impedance, two_impedance, viscous;
+    ParityArray impedance, viscous;
     std::vector<ImpedanceRun> runs[2];
 };
 SumWeights sum_weights(const std::vector<double>& seg_impedance, const std::vector<double>& node_viscous);

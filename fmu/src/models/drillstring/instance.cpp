@@ -52,20 +52,23 @@ unsigned sum_bits(const VariableInfo& v) {
     return 0;
 }
 
-// The position of an Outputs field among its doubles (Outputs holds doubles only).
-std::size_t field_index(double Outputs::*field) {
-    static const Outputs probe{};
-    const auto bytes = reinterpret_cast<const char*>(&(probe.*field)) - reinterpret_cast<const char*>(&probe);
-    return static_cast<std::size_t>(bytes) / sizeof(double);
-}
-
-// Per value reference: whether it is a Real output, the index of its Outputs field and its sum bit, so that a
-// get of many outputs looks each one up once.
+// Per value reference: whether it is a Real output, the byte offset of its Outputs field (Outputs is
+// standard layout, doubles only) and its sum bit, so that a get of many outputs looks each one up once.
 struct OutputSlot {
     bool output = false;
-    std::size_t index = 0;
+    std::size_t offset = 0;
     unsigned sum = 0;
 };
+
+std::size_t offset_of(double Outputs::*field) {
+    static const Outputs probe{};
+    return static_cast<std::size_t>(reinterpret_cast<const char*>(&(probe.*field)) -
+                                    reinterpret_cast<const char*>(&probe));
+}
+
+double field_at(const Outputs& o, std::size_t offset) {
+    return *reinterpret_cast<const double*>(reinterpret_cast<const char*>(&o) + offset);
+}
 
 const std::vector<OutputSlot>& output_slots() {
     static const std::vector<OutputSlot> slots = [] {
@@ -75,7 +78,7 @@ const std::vector<OutputSlot>& output_slots() {
             if (v.causality != Causality::Output || v.type != VarType::Real) continue;
             const std::uint32_t vr = value_reference(i);
             if (t.size() <= vr) t.resize(vr + 1);
-            t[vr] = {true, field_index(v.output), sum_bits(v)};
+            t[vr] = {true, offset_of(v.output), sum_bits(v)};
         }
         return t;
     }();
@@ -374,7 +377,6 @@ void Instance::do_step(double t, double h) {
         ahead_valid_ = false;
         hi_out().valid = false;  // step n's outputs keep lo_inputs_
     }
-    point_valid_ = false;  // a new communication point
     // Internal steps ending at or before the new communication point.
     double r = remainder_ + h;
     const double q = std::floor(r / dt + 1e-9);
@@ -464,7 +466,7 @@ const Simulator& Instance::output_simulator() const {
 }
 
 void Instance::invalidate_outputs() const {
-    lo_out().valid = hi_out().valid = point_valid_ = false;
+    lo_out().valid = hi_out().valid = false;
 }
 
 // `out` computed from `sim` with the sums read so far; outputs it had already stay as they were.
@@ -521,28 +523,13 @@ inline const Outputs& Instance::hi(unsigned sums) const {
     return hi_out().valid && !(sums & ~hi_out().sums) ? hi_out().values : compute_hi(sums);
 }
 
-void Instance::compute_point(unsigned sums) const {
-    static_assert(sizeof(Outputs) == Instance::kOutputValues * sizeof(double), "Outputs: doubles only");
-    const Outputs& lo_values = lo(sums);
-    double a[kOutputValues];
-    std::memcpy(a, &lo_values, sizeof a);
-    if (fraction_ < 1e-9) {
-        std::memcpy(point_, a, sizeof a);
-        point_sums_ = lo_out().sums;
-    } else {
-        double b[kOutputValues];
-        std::memcpy(b, &hi(sums), sizeof b);  // leaves lo as it is
-        for (std::size_t i = 0; i < kOutputValues; ++i) point_[i] = a[i] + fraction_ * (b[i] - a[i]);
-        point_sums_ = lo_out().sums & hi_out().sums;
-    }
-    point_valid_ = true;
-}
-
 inline double Instance::output_value(const VariableInfo& v) const {
     if (!sim_) return get_output(output_simulator().outputs(), v);
     const unsigned sums = sum_bits(v);
-    if (!point_valid_ || (sums & ~point_sums_)) compute_point(sums);
-    return point_[field_index(v.output)];
+    const double a = lo(sums).*v.output;
+    if (fraction_ < 1e-9) return a;
+    const double b = hi(sums).*v.output;
+    return a + fraction_ * (b - a);
 }
 
 double Instance::get_float(std::uint32_t vr) const {
@@ -557,17 +544,28 @@ void Instance::get_floats(const std::uint32_t* vr, std::size_t n, double* values
     const std::vector<OutputSlot>& table = output_slots();
     const OutputSlot* slots = table.data();
     const std::size_t count = table.size();
-    const bool stepping = static_cast<bool>(sim_);
-    if (stepping) {
-        // The point's outputs once, with every sum asked for here, then copied out.
-        unsigned sums = 0;
-        for (std::size_t k = 0; k < n; ++k)
-            if (vr[k] < count) sums |= slots[vr[k]].sum;
-        if (!point_valid_ || (sums & ~point_sums_)) compute_point(sums);
+    if (!sim_) {
+        for (std::size_t k = 0; k < n; ++k) values[k] = get_float(vr[k]);
+        return;
     }
+    // Steps n and n + 1's outputs once, with every sum asked for here; then each output interpolated
+    // between them (output_value's operations).
+    unsigned sums = 0;
+    for (std::size_t k = 0; k < n; ++k)
+        if (vr[k] < count) sums |= slots[vr[k]].sum;
+    const Outputs& a = lo(sums);
+    const bool between = fraction_ >= 1e-9;
+    const Outputs& b = between ? hi(sums) : a;  // leaves lo as it is
+    const double f = fraction_;
     for (std::size_t k = 0; k < n; ++k) {
         const std::uint32_t r = vr[k];
-        values[k] = stepping && r < count && slots[r].output ? point_[slots[r].index] : get_float(r);
+        if (r < count && slots[r].output) {
+            const std::size_t at = slots[r].offset;
+            const double x = field_at(a, at);
+            values[k] = between ? x + f * (field_at(b, at) - x) : x;
+        } else {
+            values[k] = get_float(r);
+        }
     }
 }
 

@@ -20,7 +20,7 @@
 // until the state moves; the outputs that sum over the string (OutputSums: side friction, stuck fraction,
 // energies, O(N) each) only once some get has asked for them, and from then on with every step's outputs
 // (a master reads the same outputs at each point). A sum is the same number whichever other outputs are
-// computed with it. The interpolated values at the communication point are computed once, at its first get.
+// computed with it.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -98,7 +98,6 @@ private:
     const Outputs& hi(unsigned sums) const;
     const Outputs& compute_lo(unsigned sums) const;  // lo and hi when not at hand
     const Outputs& compute_hi(unsigned sums) const;
-    void compute_point(unsigned sums) const;  // point_ with at least the sums of `sums`
     double get_any_float(std::uint32_t vr) const;  // get_float of every kind of variable
     void invalidate_outputs() const;
     void set_remainder(double r);
@@ -130,12 +129,7 @@ private:
     mutable unsigned lo_at_ = 0;
     StepOutputs& lo_out() const { return steps_[lo_at_]; }
     StepOutputs& hi_out() const { return steps_[lo_at_ ^ 1u]; }
-    // The outputs interpolated at the communication point, as an array of the Outputs fields (the sums of
-    // point_sums_), while point_valid_.
-    static constexpr std::size_t kOutputValues = sizeof(Outputs) / sizeof(double);
-    mutable double point_[kOutputValues] = {};
-    mutable unsigned point_sums_ = 0;
-    mutable bool point_valid_ = false;
+
     void complete(StepOutputs& out, const Simulator& sim) const;
     mutable unsigned read_sums_ = 0;  // the sums some get has asked for
     mutable std::string string_value_;
