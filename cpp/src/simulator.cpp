@@ -145,14 +145,14 @@ double Simulator::interior_side_friction(std::size_t j) const {
 }
 
 void Simulator::add_string_sums(bool side_friction, bool wave_energy, double& friction, double& energy) const {
-    if (side_friction) {
-        if (state_.step < 2) {  // some nodes have no update yet (no reaction): node by node
-            for (std::size_t j = 1; j < grid_.segments; ++j) friction += interior_side_friction(j);
-        } else {
-            friction += interior_friction_sum(waves_, speed_, sum_weights_, state_.step);
-        }
-    }
-    if (wave_energy) energy += wave_energy_sum(waves_, sum_weights_);
+    // Before step 2 some nodes have no update yet (no reaction): node by node.
+    const bool by_node = side_friction && state_.step < 2;
+    if (by_node)
+        for (std::size_t j = 1; j < grid_.segments; ++j) friction += interior_side_friction(j);
+    double f = 0.0, e = 0.0;
+    string_sums(waves_, speed_, sum_weights_, state_.step, side_friction && !by_node, wave_energy, f, e);
+    if (side_friction && !by_node) friction += f;
+    if (wave_energy) energy += e;
 }
 
 void Simulator::torsion_as_cross(std::int64_t step) {

@@ -28,17 +28,6 @@ DS_KERNEL void add_tail(double* acc, std::size_t i, std::size_t m, Value value) 
     for (std::size_t k = 0; k < kLanes; ++k) acc[k] += block[k];
 }
 
-// Σ c² over m values; element i goes to lane i mod 16.
-DS_KERNEL void squares_kernel(const double* __restrict c, std::size_t m, double* __restrict out) {
-    double acc[kLanes] = {};
-    std::size_t i = 0;
-    for (; i + kLanes <= m; i += kLanes)
-        for (std::size_t k = 0; k < kLanes; ++k) acc[k] += c[i + k] * c[i + k];
-    add_tail(acc, i, m, [c](std::size_t e) __attribute__((always_inline)) { return c[e] * c[e]; });
-    *out = combine_lanes(acc);
-}
-DS_DISPATCHED(squares, (const double* c, std::size_t m, double* out), (c, m, out))
-
 // The number of zeros among n values, in 16 lanes of counts.
 DS_KERNEL void count_zeros_kernel(const double* __restrict x, std::size_t n, std::size_t* __restrict out) {
     std::uint64_t acc[kLanes] = {};
@@ -78,25 +67,56 @@ DS_KERNEL double settled_friction(const FrictionStreams& f, std::size_t i) {
     return above - below - f.viscous[i] * w;
 }
 
-template <bool kFresh>
-DS_KERNEL void friction_half_body(FrictionStreams f, std::size_t m, double* out) {
-    double acc[kLanes] = {};
+// The wave energy of segments 2i and 2i + 1, c²/(2ζ) as c²·(1/(2ζ)): the even and the odd half side by side.
+struct EnergyStreams {
+    const double *c_even, *c_odd, *inv_even, *inv_odd;
+};
+DS_KERNEL double pair_energy(const EnergyStreams& e, std::size_t i) {
+    return e.c_even[i] * e.c_even[i] * e.inv_even[i] + e.c_odd[i] * e.c_odd[i] * e.inv_odd[i];
+}
+
+enum class Nodes { None, Fresh, Settled };
+
+// m elements: node i's friction (kNodes) into one set of lanes, pair i's energy (kEnergy) into another. The
+// energy lanes see the same operations whether or not the friction is summed alongside.
+template <Nodes kNodes, bool kEnergy>
+DS_KERNEL void sums_body(const FrictionStreams& f, const EnergyStreams& e, std::size_t m, double* friction,
+                         double* energy) {
+    auto node = [&f](std::size_t i) __attribute__((always_inline)) {
+        return kNodes == Nodes::Fresh ? fresh_friction(f, i) : settled_friction(f, i);
+    };
+    auto pair = [&e](std::size_t i) __attribute__((always_inline)) { return pair_energy(e, i); };
+    double acc_f[kLanes] = {}, acc_e[kLanes] = {};
     std::size_t i = 0;
     for (; i + kLanes <= m; i += kLanes)
-        for (std::size_t k = 0; k < kLanes; ++k) acc[k] += kFresh ? fresh_friction(f, i + k) : settled_friction(f, i + k);
-    add_tail(acc, i, m, [&f](std::size_t e) __attribute__((always_inline)) {
-        return kFresh ? fresh_friction(f, e) : settled_friction(f, e);
-    });
-    *out = combine_lanes(acc);
+        for (std::size_t k = 0; k < kLanes; ++k) {
+            if (kNodes != Nodes::None) acc_f[k] += node(i + k);
+            if (kEnergy) acc_e[k] += pair(i + k);
+        }
+    if (kNodes != Nodes::None) {
+        add_tail(acc_f, i, m, node);
+        *friction = combine_lanes(acc_f);
+    }
+    if (kEnergy) {
+        add_tail(acc_e, i, m, pair);
+        *energy = combine_lanes(acc_e);
+    }
 }
-DS_KERNEL void fresh_friction_half_kernel(FrictionStreams f, std::size_t m, double* out) {
-    friction_half_body<true>(f, m, out);
-}
-DS_KERNEL void settled_friction_half_kernel(FrictionStreams f, std::size_t m, double* out) {
-    friction_half_body<false>(f, m, out);
-}
-DS_DISPATCHED(fresh_friction_half, (FrictionStreams f, std::size_t m, double* out), (f, m, out))
-DS_DISPATCHED(settled_friction_half, (FrictionStreams f, std::size_t m, double* out), (f, m, out))
+
+#define DS_SUMS_PARAMS (FrictionStreams f, EnergyStreams e, std::size_t m, double* friction, double* energy)
+#define DS_SUMS_ARGS (f, e, m, friction, energy)
+DS_KERNEL void fresh_sums_kernel DS_SUMS_PARAMS { sums_body<Nodes::Fresh, false> DS_SUMS_ARGS; }
+DS_KERNEL void settled_sums_kernel DS_SUMS_PARAMS { sums_body<Nodes::Settled, false> DS_SUMS_ARGS; }
+DS_KERNEL void fresh_energy_sums_kernel DS_SUMS_PARAMS { sums_body<Nodes::Fresh, true> DS_SUMS_ARGS; }
+DS_KERNEL void settled_energy_sums_kernel DS_SUMS_PARAMS { sums_body<Nodes::Settled, true> DS_SUMS_ARGS; }
+DS_KERNEL void energy_sums_kernel DS_SUMS_PARAMS { sums_body<Nodes::None, true> DS_SUMS_ARGS; }
+DS_DISPATCHED(fresh_sums, DS_SUMS_PARAMS, DS_SUMS_ARGS)
+DS_DISPATCHED(settled_sums, DS_SUMS_PARAMS, DS_SUMS_ARGS)
+DS_DISPATCHED(fresh_energy_sums, DS_SUMS_PARAMS, DS_SUMS_ARGS)
+DS_DISPATCHED(settled_energy_sums, DS_SUMS_PARAMS, DS_SUMS_ARGS)
+DS_DISPATCHED(energy_sums, DS_SUMS_PARAMS, DS_SUMS_ARGS)
+#undef DS_SUMS_PARAMS
+#undef DS_SUMS_ARGS
 
 // Where index j of a parity array lives: its half and the position in it.
 const double* at(const ParityArray& x, std::size_t j) { return x.half(j & 1u) + (j >> 1); }
@@ -110,46 +130,48 @@ std::size_t count_zeros(const ParityArray& x) {
 }
 
 SumWeights sum_weights(const std::vector<double>& seg_impedance, const std::vector<double>& node_viscous) {
-    SumWeights k{ParityArray(seg_impedance), ParityArray(node_viscous), {}};
-    const std::size_t n = seg_impedance.size();
-    for (unsigned p = 0; p < 2; ++p) {
-        const double* z = k.impedance.half(p);
-        const std::size_t m = p ? n / 2 : (n + 1) / 2;
-        for (std::size_t i = 0; i < m; ++i) {
-            const double two_z = 2.0 * z[i];  // exact
-            if (k.runs[p].empty() || k.runs[p].back().two_impedance != two_z)
-                k.runs[p].push_back({i, i + 1, two_z});
-            else
-                k.runs[p].back().end = i + 1;
-        }
+    std::vector<double> inv(seg_impedance.size());
+    for (std::size_t j = 0; j < inv.size(); ++j) inv[j] = 1.0 / (2.0 * seg_impedance[j]);
+    return {ParityArray(seg_impedance), ParityArray(node_viscous), ParityArray(inv)};
+}
+
+void string_sums(const ParityArray& c, const ParityArray& w, const SumWeights& k, std::int64_t step, bool friction,
+                 bool energy, double& friction_sum, double& energy_sum) {
+    const std::size_t n = c.size();  // segments; interior nodes 1..n − 1
+    const unsigned fresh = static_cast<unsigned>(step & 1);  // active_at(j, step) for j of step's parity
+    // The odd nodes j = 2i + 1 read slots 2i and 2i + 1: the pairs of segments the energy takes, in the same
+    // sweep. An odd count of segments leaves the last (even) one, added at the end.
+    const EnergyStreams e{c.even(), c.odd(), k.inv_two_impedance.even(), k.inv_two_impedance.odd()};
+    const std::size_t pairs = n / 2;
+    double sum[2] = {0.0, 0.0}, pair_sum = 0.0;
+    auto streams = [&](std::size_t j0) {
+        return FrictionStreams{at(c, j0 - 1), at(c, j0), at(w, j0 - 1), at(w, j0), at(w, j0 + 1),
+                               at(k.impedance, j0 - 1), at(k.impedance, j0), at(k.viscous, j0)};
+    };
+    if (friction && n >= 3)  // the even interior nodes 2, 4, ...
+        (fresh == 0 ? fresh_sums : settled_sums)(streams(2), e, (n - 3) / 2 + 1, &sum[0], nullptr);
+    if (friction && n >= 2) {  // the odd ones 1, 3, ..., n/2 of them
+        if (energy)
+            (fresh == 1 ? fresh_energy_sums : settled_energy_sums)(streams(1), e, pairs, &sum[1], &pair_sum);
+        else
+            (fresh == 1 ? fresh_sums : settled_sums)(streams(1), e, pairs, &sum[1], nullptr);
+    } else if (energy) {
+        energy_sums(FrictionStreams{}, e, pairs, nullptr, &pair_sum);
     }
-    return k;
+    if (friction) friction_sum = sum[0] + sum[1];
+    if (energy) {
+        if (n & 1u) {
+            const double last = c.even()[pairs];
+            pair_sum += last * last * k.inv_two_impedance.even()[pairs];
+        }
+        energy_sum = pair_sum;
+    }
 }
 
 double wave_energy_sum(const ParityArray& c, const SumWeights& k) {
-    double half_sum[2] = {0.0, 0.0};
-    for (unsigned p = 0; p < 2; ++p)
-        for (const ImpedanceRun& r : k.runs[p]) {
-            double squares_sum = 0.0;
-            squares(c.half(p) + r.begin, r.end - r.begin, &squares_sum);
-            half_sum[p] += squares_sum / r.two_impedance;
-        }
-    return half_sum[0] + half_sum[1];
-}
-
-double interior_friction_sum(const ParityArray& c, const ParityArray& w, const SumWeights& k, std::int64_t step) {
-    const std::size_t n = c.size();  // segments; interior nodes 1..n − 1
-    const unsigned fresh = static_cast<unsigned>(step & 1);  // active_at(j, step) for j of step's parity
-    double sum[2] = {0.0, 0.0};
-    for (unsigned p = 0; p < 2; ++p) {
-        const std::size_t j0 = p ? 1 : 2;  // the first interior node of parity p
-        if (n < j0 + 1) continue;
-        const std::size_t m = (n - 1 - j0) / 2 + 1;
-        const FrictionStreams f{at(c, j0 - 1), at(c, j0), at(w, j0 - 1), at(w, j0), at(w, j0 + 1),
-                                at(k.impedance, j0 - 1), at(k.impedance, j0), at(k.viscous, j0)};
-        (p == fresh ? fresh_friction_half : settled_friction_half)(f, m, &sum[p]);
-    }
-    return sum[0] + sum[1];
+    double unused = 0.0, energy = 0.0;
+    string_sums(c, c, k, 0, false, true, unused, energy);
+    return energy;
 }
 
 }  // namespace drillstring

@@ -551,21 +551,28 @@ void Instance::get_floats(const std::uint32_t* vr, std::size_t n, double* values
     // Steps n and n + 1's outputs once, with every sum asked for here; then each output interpolated
     // between them (output_value's operations).
     unsigned sums = 0;
-    for (std::size_t k = 0; k < n; ++k)
-        if (vr[k] < count) sums |= slots[vr[k]].sum;
+    bool outputs_only = true;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (vr[k] < count && slots[vr[k]].output)
+            sums |= slots[vr[k]].sum;
+        else
+            outputs_only = false;
+    }
     const Outputs& a = lo(sums);
     const bool between = fraction_ >= 1e-9;
     const Outputs& b = between ? hi(sums) : a;  // leaves lo as it is
     const double f = fraction_;
+    auto value = [&](const OutputSlot& slot) {
+        const double x = field_at(a, slot.offset);
+        return between ? x + f * (field_at(b, slot.offset) - x) : x;
+    };
+    if (outputs_only) {  // the usual get: no call in the loop, so its values stay in registers
+        for (std::size_t k = 0; k < n; ++k) values[k] = value(slots[vr[k]]);
+        return;
+    }
     for (std::size_t k = 0; k < n; ++k) {
         const std::uint32_t r = vr[k];
-        if (r < count && slots[r].output) {
-            const std::size_t at = slots[r].offset;
-            const double x = field_at(a, at);
-            values[k] = between ? x + f * (field_at(b, at) - x) : x;
-        } else {
-            values[k] = get_float(r);
-        }
+        values[k] = r < count && slots[r].output ? value(slots[r]) : get_float(r);
     }
 }
 
