@@ -1,6 +1,6 @@
 // The outputs that sum over the string (Simulator::outputs), on the parity storage:
 // each half (even indices, then odd) is a contiguous stream, summed in 16 independent lanes combined
-// pairwise, so the loops vectorise and every instruction set gives the same bits (clones.hpp). The lanes
+// pairwise, so the loops vectorise and every instruction set gives the same bits (cpp/src/clones.hpp). The lanes
 // fix the order of the additions: it is not node order (the results differ from a node-order sum in the
 // last bits), but it is the same on every path and for every caller.
 #pragma once
