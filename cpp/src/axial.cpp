@@ -95,6 +95,9 @@ double solve_piecewise(double M, double R, double k, double v_star, double offse
     return v;
 }
 
+// The rotation at axial node j (coupled friction).
+CrossMotion cross_at(const AxialContact& c, std::size_t j) { return {(*c.cross_speed)[j], (*c.cross_share)[j]}; }
+
 }  // namespace
 
 bool AxialState::operator==(const AxialState& o) const {
@@ -290,22 +293,10 @@ void update_axial_interior(const AxialGrid& g, ParityArray& c, ParityArray& spee
     const std::size_t segs = g.segments, j0 = first_active(1, n, shift);
     if (j0 >= segs) return;
     if (contact) {  // the coupled law, all active interior nodes in one batch (coupled_friction.hpp)
-        // Gathered into index order, as the batch solve takes them.
-        double* R = contact->scratch->R.data();
-        double* x = contact->scratch->x.data();
-        for (std::size_t j = j0; j < segs; j += 2) {
-            R[j] = c[j - 1] - c[j] + g.node_weight[j];
-            x[j] = speed[j];
-        }
-        solve_coupled_nodes(*contact->law, j0, segs, 2, contact->cross, x, *contact->scratch, x);
-        solve_joints(*contact->law, *contact->joints, true, R, contact->cross, x, n, shift);
-        for (std::size_t j = j0; j < segs; j += 2) {
-            const double alpha = c[j - 1], beta = c[j], vj = x[j];
-            speed[j] = vj;
-            reaction[j] = R[j] - contact->law->M[j] * vj;
-            c[j - 1] = alpha - 2.0 * g.seg_impedance[j - 1] * vj;
-            c[j] = beta + 2.0 * g.seg_impedance[j] * vj;
-        }
+        const CoupledGrid cg{contact->law,          contact->joints,      true,
+                             segs,                  &g.lattice_weight,    contact->cross_speed,
+                             contact->cross_share,  contact->scratch};
+        update_coupled_nodes(cg, c, speed, &reaction, n, shift);
         return;
     }
     // The streams of nodes j0, j0 + 2, ... on the parity storage (as wave.cpp): node j = 2k has its slot j−1 at
@@ -330,7 +321,7 @@ AxialEndResult solve_axial_top(const Parameters& p, const AxialGrid& g, const In
         // (ζ_0 + d_0)·v + Q = W_0 − H − β_in
         const double M = z + d, R = w - in.hook_force - beta_in;
         if (contact) {
-            r.v = solve_coupled_node(M, R, cs, cd, contact->omega_c * contact->radius[0], 1.0, contact->cross[0],
+            r.v = solve_coupled_node(M, R, cs, cd, contact->omega_c * contact->radius[0], 1.0, cross_at(*contact, 0),
                                      v_prev, contact->law->stick_band)
                       .omega;
         } else {
@@ -341,7 +332,7 @@ AxialEndResult solve_axial_top(const Parameters& p, const AxialGrid& g, const In
     } else {
         r.v = in.hoist_velocity;
         const double q = contact ? coupled_sliding_reaction(r.v, cs, cd, contact->omega_c * contact->radius[0], 1.0,
-                                                            contact->cross[0], contact->law->stick_band)
+                                                            cross_at(*contact, 0), contact->law->stick_band)
                          : r.v == 0.0 ? 0.0 : sign_of(r.v) * cd;
         r.force = w - beta_in - z * r.v - q - d * r.v;  // the hook holds the top half-cell and the string below
         r.side_friction = q;
@@ -403,7 +394,7 @@ AxialBitResult solve_axial_bit(const Parameters& p, const AxialGrid& g, double a
     double c_side = g.node_dynamic[n];  // sliding friction of the bit half-cell (see docs)
     double drag = 0.0;  // coupled and rotating: the half-cell's drag f(s)/s per unit v, static → dynamic law
     if (coupling) {
-        const CrossMotion& cross = coupling->cross[n];
+        const CrossMotion cross = cross_at(*coupling, n);
         if (cross.speed != 0.0) {
             const double s = std::sqrt(cross.speed * cross.speed + v_prev * v_prev);
             double slope = 0.0;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "clones.hpp"
@@ -32,7 +34,7 @@ std::vector<double> node_radius(const std::vector<Section>& secs, const std::vec
 
 CoupledNodeLaw node_law(const std::vector<double>& M, const std::vector<double>& c_s, const std::vector<double>& c_d,
                         const std::vector<double>& k, const std::vector<double>& transition) {
-    CoupledNodeLaw law{M, c_s, c_d, k, transition, std::vector<double>(M.size(), 0.0)};
+    CoupledNodeLaw law{M, c_s, c_d, k, transition, std::vector<double>(M.size(), 0.0), false, {}};
     for (std::size_t j = 0; j < M.size(); ++j) {
         const double v_c = transition[j] * k[j];
         law.drop[j] = v_c > 0.0 ? (c_s[j] - c_d[j]) / v_c : 0.0;
@@ -40,46 +42,174 @@ CoupledNodeLaw node_law(const std::vector<double>& M, const std::vector<double>&
     return law;
 }
 
-// Three Newton steps on g(y) = M·y + f(s)·k·y/s − |R| for every node of [j0, j1), as in solve_coupled_node but
-// without its early exit, so the loop has no branches; the size of the last step goes to `step` (infinite
-// where the step left the bracket or the slope was not positive).
-DS_KERNEL void smooth_newton_kernel(std::size_t j0, std::size_t j1, std::size_t stride, const double* __restrict M, const double* __restrict cs,
-                             const double* __restrict cd, const double* __restrict kk, const double* __restrict tr,
-                             const double* __restrict drop, const double* __restrict R, const double* __restrict w,
-                             const double* __restrict x_prev, double* __restrict y_out, double* __restrict step_out) {
+// Bit-mask select: both arms computed, so the loops stay branch-free and vectorise (see axial.cpp).
+inline double pick(bool take, double if_true, double if_false) {
+    std::uint64_t t, f;
+    std::memcpy(&t, &if_true, sizeof t);
+    std::memcpy(&f, &if_false, sizeof f);
+    const std::uint64_t mask = 0 - static_cast<std::uint64_t>(take);
+    t = (t & mask) | (f & ~mask);
+    double out;
+    std::memcpy(&out, &t, sizeof out);
+    return out;
+}
+
+// Newton steps of the batch: enough from the previous speed (the problems are well conditioned, the friction
+// slope far below M) for the last step to be below kConverged of the speed at almost every node.
+constexpr int kBatchNewtonSteps = 2;
+constexpr double kConverged = 1e-9;  // as solve_smooth_parts: exact to round-off past this step
+constexpr double kRoundOff = 5e-17;  // or when the error the last step leaves is below this share of the speed
+
+// A run of consecutive active nodes of one grid: node i reads its slots a[i] (j−1) and b[i] (j), its previous
+// speed x[i] and its constants at index i.
+struct BatchStreams {
+    double *a, *b, *x, *q;  // q: the reactions (axial), else nullptr
+    const double *weight;   // axial: W_j, else nullptr
+    const double *w, *share, *M, *inv_m, *cs, *cd, *k, *transition, *vc2, *drop, *two_za, *two_zb, *joint;
+    double *y, *flag;
+};
+
+#define DS_BATCH_POINTERS                                                                                       \
+    double *__restrict a, double *__restrict b, double *__restrict x, double *__restrict q,                     \
+        const double *__restrict weight, const double *__restrict w_other, const double *__restrict share,      \
+        const double *__restrict M, const double *__restrict inv_m, const double *__restrict cs,                \
+        const double *__restrict cd, const double *__restrict kk, const double *__restrict transition,          \
+        const double *__restrict vc2, const double *__restrict drop, const double *__restrict two_za,           \
+        const double *__restrict two_zb, const double *__restrict joint, double *__restrict y_out,              \
+        double *__restrict flag
+#define DS_BATCH_FIELDS                                                                                          \
+    s.a, s.b, s.x, s.q, s.weight, s.w, s.share, s.M, s.inv_m, s.cs, s.cd, s.k, s.transition, s.vc2, s.drop,      \
+        s.two_za, s.two_zb, s.joint, s.y, s.flag
+
+// The other component moving (w > 0): the smooth branch by Newton steps on g = M·y + f(s)·k·y/s − |R|, each as
+// (g·s³)/(g'·s³), one square root and one division. Where the node is done it writes x[i], a[i], b[i] (and
+// q[i]), else flag[i] = 1 and y[i] = where the steps got to. A step δ leaves an error of about g''·δ²/(2g'),
+// |g''| ≤ 3·c·k³·(k·y)·w²/s⁵ from the direction cosine's curvature: done when that is below kRoundOff of y
+// (or the step itself below kConverged), so two steps from the previous speed suffice at almost every node.
+template <bool kAxial>
+static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
+    (void)share, (void)transition;  // the resting law's
     constexpr double inf = std::numeric_limits<double>::infinity();
-    for (std::size_t j = j0; j < j1; j += stride) {
-        const double r = std::abs(R[j]), m = M[j], k = kk[j], ww = w[j] * w[j], v_c = tr[j] * k;
-        double lo = 0.0, hi = r / m;
-        const double xp = std::abs(x_prev[j]);
-        double y = (x_prev[j] * R[j] > 0.0 && xp < hi) ? xp : hi;
-        double step = inf;
-        for (int it = 0; it < 3; ++it) {
+    for (std::size_t i = 0; i < m; ++i) {
+        const double alpha = a[i], beta = b[i];
+        const double R = kAxial ? alpha - beta + weight[i] : alpha - beta;
+        const double r = std::abs(R), mass = M[i], k = kk[i], w = w_other[i], w2 = w * w, c_s = cs[i], c_d = cd[i];
+        const double d_band = drop[i], v2 = vc2[i], xp = x[i];
+        const double free_speed = r * inv_m[i];  // also the bracket's top: the friction only brakes
+        double lo = 0.0, hi = free_speed;
+        const double axp = std::abs(xp);
+        // From the previous speed when it points the same way; else from the lower bound (|R| − C_s)/M.
+        double y = pick(xp * R > 0.0 && axp < hi, axp, std::max(0.0, (r - c_s) * inv_m[i]));
+        double step = inf, left = inf;
+        for (int it = 0; it < kBatchNewtonSteps; ++it) {
             const double ky = k * y;
-            const double s = std::sqrt(ky * ky + ww);
-            const double inv_s = 1.0 / s;
-            const double dir = ky * inv_s;
-            const bool band = s < v_c;
-            const double f = band ? cs[j] - drop[j] * s : cd[j];
-            const double f_slope = band ? -drop[j] : 0.0;
-            const double g = m * y + f * dir - r;
-            const double dg = m + f_slope * dir * k * dir + f * k * ww * (inv_s * inv_s * inv_s);
-            hi = g > 0.0 ? y : hi;
-            lo = g > 0.0 ? lo : y;
-            const double newton = y - g / dg;
-            const bool inside = dg > 0.0 && newton >= lo && newton <= hi;
-            const double next = inside ? newton : 0.5 * (lo + hi);
-            step = inside ? std::abs(next - y) : inf;
+            const double s2 = ky * ky + w2;
+            const double sq = std::sqrt(s2), s3 = sq * s2;
+            const bool band = s2 < v2;
+            const double c = pick(band, c_s, c_d), d = pick(band, d_band, 0.0);
+            const double F = mass * y - d * ky - r;
+            const double num = F * s3 + c * ky * s2;       // g·s³
+            const double den = (mass - d * k) * s3 + c * k * w2;  // g'·s³
+            const bool above = num > 0.0;  // past the root
+            hi = pick(above, y, hi);
+            lo = pick(above, lo, y);
+            const double newton = y - num / den;
+            const bool inside = den > 0.0 && newton >= lo && newton <= hi;
+            const double next = pick(inside, newton, 0.5 * (lo + hi));
+            step = pick(inside, std::abs(next - y), inf);
+            // (the error the step leaves − kRoundOff·y)·2g'·s⁵: ≤ 0 when done
+            left = 3.0 * c * k * k * k * ky * w2 * step * step - 2.0 * kRoundOff * den * s2 * next;
             y = next;
         }
-        y_out[j] = y;
-        step_out[j] = step;
+        // Without friction (C_s = 0) the node is free; R = 0 leaves it at rest.
+        const bool solved = step <= kConverged * y || left <= 0.0;
+        const bool done = joint[i] == 0.0 && (r == 0.0 || c_s <= 0.0 || solved);
+        const double y_new = pick(c_s <= 0.0, free_speed, y);
+        const double v = pick(r > 0.0, std::copysign(y_new, R), 0.0);
+        x[i] = pick(done, v, xp);
+        a[i] = pick(done, alpha - two_za[i] * v, alpha);
+        b[i] = pick(done, beta + two_zb[i] * v, beta);
+        if (kAxial) q[i] = pick(done, R - mass * v, q[i]);
+        y_out[i] = y;
+        flag[i] = pick(done, 0.0, 1.0);
     }
 }
-DS_DISPATCHED(smooth_newton, (std::size_t j0, std::size_t j1, std::size_t stride, const double* M, const double* cs,
-               const double* cd, const double* kk, const double* tr, const double* drop, const double* R,
-               const double* w, const double* x_prev, double* y_out, double* step_out),
-              (j0, j1, stride, M, cs, cd, kk, tr, drop, R, w, x_prev, y_out, step_out))
+
+// The other component at rest (w = 0): the law of friction.hpp with both capacities scaled by sqrt(1 − q²), in
+// closed form (coulomb_node_speed with coulomb_constants written out, the same operations, branch-free).
+template <bool kAxial>
+static inline __attribute__((always_inline)) void resting_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
+    (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint, (void)y_out, (void)flag;  // the moving law's
+    for (std::size_t i = 0; i < m; ++i) {
+        const double alpha = a[i], beta = b[i];
+        const double R = kAxial ? alpha - beta + weight[i] : alpha - beta;
+        const double scale = std::sqrt(std::max(0.0, 1.0 - share[i] * share[i]));
+        const double c_s = scale * cs[i], c_d = scale * cd[i], mass = M[i], wc = transition[i], r = std::abs(R);
+        const bool band = wc > 0.0;
+        const double slide_on = pick(band, c_s, std::min(c_d * (1.0 + kSlideOnMargin), c_s));
+        const double band_edge = pick(band, c_d + mass * wc, c_d);
+        const double denom = mass * wc - (c_s - c_d);
+        const double inv_band = pick(band && denom > 0.0, wc / denom, 0.0);
+        const double threshold = pick(R * x[i] > 0.0, slide_on, c_s);
+        const double u = pick(r <= band_edge, (r - c_s) * inv_band, (r - c_d) * inv_m[i]);
+        const double v = pick(r > threshold, std::copysign(u, R), 0.0);
+        x[i] = v;
+        a[i] = alpha - two_za[i] * v;
+        b[i] = beta + two_zb[i] * v;
+        if (kAxial) q[i] = R - mass * v;
+    }
+}
+#define DS_BATCH_PARAMS (std::size_t m, const BatchStreams& s)
+#define DS_BATCH_ARGS (m, s)
+DS_KERNEL void torsion_moving_kernel DS_BATCH_PARAMS { moving_nodes_body<false>(m, DS_BATCH_FIELDS); }
+DS_KERNEL void axial_moving_kernel DS_BATCH_PARAMS { moving_nodes_body<true>(m, DS_BATCH_FIELDS); }
+DS_KERNEL void torsion_resting_kernel DS_BATCH_PARAMS { resting_nodes_body<false>(m, DS_BATCH_FIELDS); }
+DS_KERNEL void axial_resting_kernel DS_BATCH_PARAMS { resting_nodes_body<true>(m, DS_BATCH_FIELDS); }
+DS_DISPATCHED(torsion_moving, DS_BATCH_PARAMS, DS_BATCH_ARGS)
+DS_DISPATCHED(axial_moving, DS_BATCH_PARAMS, DS_BATCH_ARGS)
+DS_DISPATCHED(torsion_resting, DS_BATCH_PARAMS, DS_BATCH_ARGS)
+DS_DISPATCHED(axial_resting, DS_BATCH_PARAMS, DS_BATCH_ARGS)
+#undef DS_BATCH_PARAMS
+#undef DS_BATCH_ARGS
+#undef DS_BATCH_POINTERS
+#undef DS_BATCH_FIELDS
+
+// The streams from node i of the run on.
+BatchStreams shifted(const BatchStreams& s, std::size_t i) {
+    auto at = [i](auto* p) { return p ? p + i : p; };
+    return {at(s.a),  at(s.b),      at(s.x),          at(s.q),      at(s.weight), at(s.w),
+            at(s.share), at(s.M),   at(s.inv_m),      at(s.cs),     at(s.cd),     at(s.k),
+            at(s.transition), at(s.vc2), at(s.drop),  at(s.two_za), at(s.two_zb), at(s.joint),
+            at(s.y),  at(s.flag)};
+}
+
+DS_KERNEL void sample_speeds_kernel(std::size_t m, const std::size_t* __restrict lower,
+                                    const std::size_t* __restrict upper, const double* __restrict weight,
+                                    const double* __restrict source, double* __restrict out) {
+    for (std::size_t i = 0; i < m; ++i) {
+        const double u = std::abs((1.0 - weight[i]) * source[lower[i]] + weight[i] * source[upper[i]]);
+        out[i] = pick(u < kContactRestSpeed, 0.0, u);
+    }
+}
+DS_DISPATCHED(sample_speeds, (std::size_t m, const std::size_t* lower, const std::size_t* upper,
+                              const double* weight, const double* source, double* out),
+              (m, lower, upper, weight, source, out))
+
+ParitySamples parity_samples(const std::vector<DepthSample>& at, std::size_t source_nodes) {
+    ParitySamples s;
+    const std::size_t n = at.size();
+    s.lower.resize(n);
+    s.upper.resize(n);
+    std::vector<double> weight(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t slot = ParityArray::slot_of(j, n);
+        s.lower[slot] = ParityArray::slot_of(at[j].lower, source_nodes);
+        s.upper[slot] = at[j].weight == 0.0 ? s.lower[slot] : ParityArray::slot_of(at[j].lower + 1, source_nodes);
+        weight[j] = at[j].weight;
+    }
+    s.weight.assign(weight);
+    return s;
+}
 
 }  // namespace
 
@@ -150,6 +280,11 @@ FrictionCoupling build_friction_coupling(const Parameters& p, const Grid& g, con
         c.axial_joints.push_back(joint(ja, k, a.node_static, a.node_static_above, a.node_dynamic, a.node_dynamic_above,
                                        c.torsion_radius[jt]));
     }
+    split_coupled_law(c.torsion_law, g.seg_impedance, c.torsion_joints);
+    split_coupled_law(c.axial_law, a.seg_impedance, c.axial_joints);
+    c.torsion_radius_by_parity.assign(c.torsion_radius);
+    c.axial_on_torsion = parity_samples(c.axial_at_torsion, a.nodes());
+    c.torsion_on_axial = parity_samples(c.torsion_at_axial, g.nodes());
     return c;
 }
 
@@ -218,45 +353,41 @@ double solve_smooth_parts(double M, double R, const ContactPart* parts, std::siz
     return sgn * y;
 }
 
-void solve_joints(const CoupledNodeLaw& law, const std::vector<JointContact>& joints, bool axial, const double* R,
-                  const CrossMotion* cross, double* x, std::int64_t n, unsigned shift) {
-    for (const JointContact& jc : joints) {
-        const std::size_t j = jc.node;
-        if (!active_at(j, n, shift) || cross[j].speed == 0.0) continue;  // at rest: the batch's law with the joint's total capacities
-        ContactPart parts[2];
-        for (int h = 0; h < 2; ++h) {
-            const double r = jc.radius[h], w = std::abs(cross[j].speed);
-            parts[h] = axial ? ContactPart{jc.c_s[h], jc.c_d[h], jc.omega_c * r, 1.0, w / jc.cross_radius * r}
-                             : ContactPart{jc.c_s[h], jc.c_d[h], jc.omega_c, r, w};
-        }
-        if (!jc.stick_band) {
-            x[j] = solve_smooth_parts(law.M[j], R[j], parts, 2, x[j]);
-            continue;
-        }
-        // The stick band per half-cell: each part's branch from its contact speed at the previous speed, then
-        // re-solved while a part's branch is inconsistent with the new speed (a few passes at most).
-        auto contact_speed = [](const ContactPart& q, double xx) { return std::sqrt(q.k * q.k * xx * xx + q.w * q.w); };
-        bool beyond[2];
-        for (int h = 0; h < 2; ++h) beyond[h] = contact_speed(parts[h], x[j]) >= parts[h].k * parts[h].omega_c;
-        double xn = x[j];
-        for (int pass = 0; pass < 4; ++pass) {
-            ContactPart fixed[2];
-            for (int h = 0; h < 2; ++h) {
-                const double f = beyond[h] ? parts[h].c_d : parts[h].c_s;
-                fixed[h] = ContactPart{f, f, 0.0, parts[h].k, parts[h].w};
-            }
-            xn = solve_smooth_parts(law.M[j], R[j], fixed, 2, x[j]);
-            bool changed = false;
-            for (int h = 0; h < 2; ++h) {
-                const bool b = contact_speed(parts[h], xn) >= parts[h].k * parts[h].omega_c;
-                // Hysteresis: a part leaves its branch only when the branch is inconsistent.
-                if (beyond[h] && !b) { beyond[h] = false; changed = true; }
-                else if (!beyond[h] && b) { beyond[h] = true; changed = true; }
-            }
-            if (!changed) break;
-        }
-        x[j] = xn;
+double solve_joint(const CoupledNodeLaw& law, const JointContact& jc, bool axial, double R, const CrossMotion& cross,
+                   double x_start) {
+    const std::size_t j = jc.node;
+    ContactPart parts[2];
+    for (int h = 0; h < 2; ++h) {
+        const double r = jc.radius[h], w = std::abs(cross.speed);
+        parts[h] = axial ? ContactPart{jc.c_s[h], jc.c_d[h], jc.omega_c * r, 1.0, w / jc.cross_radius * r}
+                         : ContactPart{jc.c_s[h], jc.c_d[h], jc.omega_c, r, w};
     }
+    if (!jc.stick_band) return solve_smooth_parts(law.M[j], R, parts, 2, x_start);
+    // The stick band per half-cell: each part's branch from its contact speed at the start, then re-solved
+    // while a part's branch is inconsistent with the new speed (a few passes at most).
+    auto contact_speed = [](const ContactPart& q, double xx) { return std::sqrt(q.k * q.k * xx * xx + q.w * q.w); };
+    bool beyond[2];
+    for (int h = 0; h < 2; ++h) beyond[h] = contact_speed(parts[h], x_start) >= parts[h].k * parts[h].omega_c;
+    double xn = x_start;
+    for (int pass = 0; pass < 4; ++pass) {
+        ContactPart fixed[2];
+        for (int h = 0; h < 2; ++h) {
+            const double f = beyond[h] ? parts[h].c_d : parts[h].c_s;
+            fixed[h] = ContactPart{f, f, 0.0, parts[h].k, parts[h].w};
+        }
+        xn = solve_smooth_parts(law.M[j], R, fixed, 2, x_start);
+        bool changed = false;
+        for (int h = 0; h < 2; ++h) {
+            const bool b = contact_speed(parts[h], xn) >= parts[h].k * parts[h].omega_c;
+            // Hysteresis: a part leaves its branch only when the branch is inconsistent.
+            if (beyond[h] != b) {
+                beyond[h] = b;
+                changed = true;
+            }
+        }
+        if (!changed) break;
+    }
+    return xn;
 }
 
 double coupled_sliding_reaction(double x, double c_s, double c_d, double omega_c, double k, const CrossMotion& cross,
@@ -276,50 +407,121 @@ double coupled_sliding_reaction(double x, double c_s, double c_d, double omega_c
     return sign_of(x) * coupled_smooth_reaction(std::abs(x), c_s, c_d, omega_c, k, std::abs(cross.speed), slope);
 }
 
-void solve_coupled_nodes(const CoupledNodeLaw& law, std::size_t j0, std::size_t j1, std::size_t stride,
-                         const CrossMotion* cross, const double* x_prev, CoupledScratch& scratch, double* x) {
-    double* R = scratch.R.data();
-    double* w = scratch.w.data();
-    if (law.stick_band) {  // the band's branches need the scalar solve at every node
-        for (std::size_t j = j0; j < j1; j += stride)
-            x[j] = solve_coupled_node(law.M[j], R[j], law.c_s[j], law.c_d[j], law.transition[j], law.k[j], cross[j],
-                                      x_prev[j], true)
-                       .omega;
-        return;
-    }
-    for (std::size_t j = j0; j < j1; j += stride) w[j] = cross[j].speed;
-    smooth_newton(j0, j1, stride, law.M.data(), law.c_s.data(), law.c_d.data(), law.k.data(), law.transition.data(),
-                  law.drop.data(), R, w, x_prev, scratch.y.data(), scratch.step.data());
-    constexpr double kConverged = 1e-9;  // as solve_coupled_node: exact to round-off past this step
-    for (std::size_t j = j0; j < j1; j += stride) {
-        const double y = scratch.y[j];
-        if (w[j] != 0.0 && R[j] != 0.0 && scratch.step[j] <= kConverged * y) {
-            x[j] = std::copysign(y, R[j]);
-        } else {  // on from where the three steps got to (a speed inside the bracket), or the at-rest law
-            const double start = w[j] != 0.0 && std::isfinite(y) && y > 0.0 ? std::copysign(y, R[j]) : x_prev[j];
-            x[j] = solve_coupled_node(law.M[j], R[j], law.c_s[j], law.c_d[j], law.transition[j], law.k[j], cross[j],
-                                      start)
-                       .omega;
-        }
-    }
+void split_coupled_capacities(CoupledNodeLaw& law) {
+    CoupledLattice& l = law.lattice;
+    l.c_s.assign(law.c_s);
+    l.c_d.assign(law.c_d);
+    l.drop.assign(law.drop);
 }
 
-void update_interior_coupled(const Grid& g, const FrictionCoupling& c, ParityArray& lattice, ParityArray& speed,
-                             const CrossMotion* cross, CoupledScratch& scratch, std::int64_t n) {
-    const std::size_t segs = g.segments, j0 = first_active(1, n);
-    double* R = scratch.R.data();
-    double* x = scratch.x.data();
-    for (std::size_t j = j0; j < segs; j += 2) {
-        R[j] = lattice[j - 1] - lattice[j];
-        x[j] = speed[j];
+void split_coupled_law(CoupledNodeLaw& law, const std::vector<double>& seg_impedance,
+                       const std::vector<JointContact>& joints) {
+    const std::size_t nodes = law.M.size();
+    std::vector<double> inv_m(nodes, 0.0), vc2(nodes), za(nodes, 0.0), zb(nodes, 0.0), joint(nodes, 0.0);
+    for (std::size_t j = 0; j < nodes; ++j) {
+        inv_m[j] = law.M[j] > 0.0 ? 1.0 / law.M[j] : 0.0;  // the ends (M = 0 here) have their own solves
+        const double v_c = law.transition[j] * law.k[j];
+        vc2[j] = v_c * v_c;
+        if (j > 0) za[j] = 2.0 * seg_impedance[j - 1];
+        if (j < seg_impedance.size()) zb[j] = 2.0 * seg_impedance[j];
     }
-    solve_coupled_nodes(c.torsion_law, j0, segs, 2, cross, x, scratch, x);
-    solve_joints(c.torsion_law, c.torsion_joints, false, R, cross, x, n, 0);
-    for (std::size_t j = j0; j < segs; j += 2) {
-        const double alpha = lattice[j - 1], beta = lattice[j], omega = x[j];
-        speed[j] = omega;
-        lattice[j - 1] = alpha - 2.0 * g.seg_impedance[j - 1] * omega;
-        lattice[j] = beta + 2.0 * g.seg_impedance[j] * omega;
+    for (std::size_t i = 0; i < joints.size(); ++i) joint[joints[i].node] = static_cast<double>(i + 1);
+    CoupledLattice& l = law.lattice;
+    l.M.assign(law.M);
+    l.inv_M.assign(inv_m);
+    l.k.assign(law.k);
+    l.transition.assign(law.transition);
+    l.contact_transition_sq.assign(vc2);
+    l.two_z_above.assign(za);
+    l.two_z_below.assign(zb);
+    l.joint.assign(joint);
+    split_coupled_capacities(law);
+}
+
+void sample_contact_speeds(const ParitySamples& s, unsigned p, std::size_t k0, std::size_t m, const double* source,
+                           double* out) {
+    const std::size_t off = static_cast<std::size_t>(s.weight.half(p) - s.weight.even()) + k0;
+    sample_speeds(m, s.lower.data() + off, s.upper.data() + off, s.weight.half(p) + k0, source, out);
+}
+
+void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& speed, ParityArray* reaction,
+                          std::int64_t n, unsigned shift) {
+    const std::size_t segs = g.segments, j0 = first_active(1, n, shift);
+    if (j0 >= segs) return;
+    // The streams of nodes j0, j0 + 2, ... on the parity storage (as wave.cpp): node j = 2k has its slot j−1 at
+    // odd[k−1] and j at even[k], node j = 2k + 1 at even[k] and odd[k]; its own values at index k of its half.
+    const unsigned p = j0 & 1u;
+    const std::size_t k0 = j0 >> 1, m = (segs - j0 + 1) / 2;
+    double* a = p ? c.even() + k0 : c.odd() + k0 - 1;
+    double* b = p ? c.odd() + k0 : c.even() + k0;
+    auto at = [&](const ParityArray& x) { return x.half(p) + k0; };
+    const CoupledNodeLaw& law = *g.law;
+    const CoupledLattice& l = law.lattice;
+    const BatchStreams st{a,
+                          b,
+                          speed.half(p) + k0,
+                          reaction ? reaction->half(p) + k0 : nullptr,
+                          g.weight ? at(*g.weight) : nullptr,
+                          at(*g.cross_speed),
+                          at(*g.cross_share),
+                          at(l.M),
+                          at(l.inv_M),
+                          at(l.c_s),
+                          at(l.c_d),
+                          at(l.k),
+                          at(l.transition),
+                          at(l.contact_transition_sq),
+                          at(l.drop),
+                          at(l.two_z_above),
+                          at(l.two_z_below),
+                          at(l.joint),
+                          g.scratch->y.data(),
+                          g.scratch->flag.data()};
+    double* x = st.x;
+    double* q = st.q;
+    const double* weight = st.weight;
+    const double* w = st.w;
+    const double* share = st.share;
+    const double* joint = st.joint;
+    double* y = st.y;
+    double* flag = st.flag;
+    if (!law.stick_band) {
+        // Runs of nodes whose other component moves, and of nodes where it rests (a stuck stretch), each
+        // vectorised; the resting law needs no scalar finish.
+        for (std::size_t i = 0; i < m;) {
+            const bool rest = w[i] == 0.0;
+            std::size_t e = i + 1;
+            while (e < m && (w[e] == 0.0) == rest) ++e;
+            const BatchStreams run = shifted(st, i);
+            if (rest) {
+                (g.axial ? axial_resting : torsion_resting)(e - i, run);
+                for (std::size_t h = i; h < e; ++h) flag[h] = 0.0;
+            } else {
+                (g.axial ? axial_moving : torsion_moving)(e - i, run);
+            }
+            i = e;
+        }
+    }
+    // The rest node by node: the band's branches (model 1), joints whose other component moves, and nodes the
+    // batch's steps left unconverged (on from where they got to).
+    for (std::size_t i = 0; i < m; ++i) {
+        if (!law.stick_band && flag[i] == 0.0) continue;
+        const std::size_t j = j0 + 2 * i;
+        const double alpha = a[i], beta = b[i];
+        const double R = weight ? alpha - beta + weight[i] : alpha - beta;
+        const CrossMotion cross{w[i], share[i]};
+        const bool band = law.stick_band;
+        const double start = !band && cross.speed != 0.0 && std::isfinite(y[i]) && y[i] > 0.0 ? std::copysign(y[i], R)
+                                                                                              : x[i];
+        double v = solve_coupled_node(law.M[j], R, law.c_s[j], law.c_d[j], law.transition[j], law.k[j], cross, start,
+                                      band)
+                       .omega;
+        if (joint[i] != 0.0 && cross.speed != 0.0)
+            v = solve_joint(law, (*g.joints)[static_cast<std::size_t>(joint[i]) - 1], g.axial, R, cross, v);
+        x[i] = v;
+        a[i] = alpha - st.two_za[i] * v;
+        b[i] = beta + st.two_zb[i] * v;
+        if (q) q[i] = R - law.M[j] * v;
     }
 }
 

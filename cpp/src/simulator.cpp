@@ -19,9 +19,9 @@ Simulator::Simulator(Parameters p, double start_time)
     if (params_.axial_enabled) agrid_ = build_axial_grid(params_, grid_.dt);
     if (coupled_friction()) {
         coupling_ = build_friction_coupling(params_, grid_, agrid_);
-        cross_on_axial_.resize(agrid_.nodes());
-        cross_on_torsion_.resize(grid_.nodes());
-        torsion_contact_.resize(grid_.nodes());
+        for (auto* x : {&cross_speed_on_axial_, &cross_share_on_axial_}) x->assign(agrid_.nodes(), 0.0);
+        for (auto* x : {&cross_speed_on_torsion_, &cross_share_on_torsion_, &torsion_contact_})
+            x->assign(grid_.nodes(), 0.0);
         torsion_scratch_.resize(grid_.nodes());
         axial_scratch_.resize(agrid_.nodes());
     }
@@ -43,7 +43,9 @@ Simulator::Simulator(const Simulator& o)
     : params_(o.params_), grid_(o.grid_), bit_law_(make_bit_law(o.params_)), state_(o.state_), waves_(o.waves_), speed_(o.speed_),
       agrid_(o.agrid_), awaves_(o.awaves_), aspeed_(o.aspeed_),
       areaction_(o.areaction_), areaction_sum_(o.areaction_sum_), axial_shift_(o.axial_shift_), buoyed_weight_(o.buoyed_weight_),
-      coupling_(o.coupling_), cross_on_axial_(o.cross_on_axial_), cross_on_torsion_(o.cross_on_torsion_),
+      coupling_(o.coupling_), cross_speed_on_axial_(o.cross_speed_on_axial_),
+      cross_share_on_axial_(o.cross_share_on_axial_), cross_speed_on_torsion_(o.cross_speed_on_torsion_),
+      cross_share_on_torsion_(o.cross_share_on_torsion_),
       torsion_contact_(o.torsion_contact_), torsion_scratch_(o.torsion_scratch_), axial_scratch_(o.axial_scratch_),
       well_(o.well_), well_weight_on_bit_(o.well_weight_on_bit_) {}
 
@@ -168,39 +170,63 @@ void Simulator::add_string_sums(bool side_friction, bool wave_energy, double& fr
     energy = en;
 }
 
-void Simulator::torsion_as_cross(std::int64_t step) {
+namespace {
+
+// r ⊙ ω over every node (both halves).
+void multiply_into(const ParityArray& a, const ParityArray& b, ParityArray& out) {
+    const double* x = a.even();
+    const double* y = b.even();
+    double* o = out.even();
+    for (std::size_t i = 0, n = out.size(); i < n; ++i) o[i] = x[i] * y[i];
+}
+
+}  // namespace
+
+double Simulator::torsion_share(std::size_t j) const {
     const std::size_t n = grid_.segments;
-    const ParityArray& w = speed_;
-    for (std::size_t j = 0; j <= n; ++j) torsion_contact_[j] = coupling_.torsion_radius[j] * w[j];
+    const double q = j == 0 ? state_.top_side_friction : j == n ? state_.bit_side_friction : interior_side_friction(j);
+    return capacity_share(q, grid_.node_static[j]);
+}
+
+double Simulator::axial_share(const DepthSample& at) const {
+    auto share = [&](std::size_t k) { return capacity_share(areaction_[k], agrid_.node_static[k]); };
+    return at.weight == 0.0 ? share(at.lower) : (1.0 - at.weight) * share(at.lower) + at.weight * share(at.lower + 1);
+}
+
+void Simulator::torsion_as_cross(std::int64_t step) {
+    multiply_into(coupling_.torsion_radius_by_parity, speed_, torsion_contact_);
+    const std::size_t k_first = first_active(0, step, axial_shift_), nodes = agrid_.nodes();
+    const unsigned p = k_first & 1u;
+    const std::size_t m = (nodes - k_first + 1) / 2;
+    double* w = cross_speed_on_axial_.half(p);
+    sample_contact_speeds(coupling_.torsion_on_axial, p, 0, m, torsion_contact_.even(), w);
     // The share of its static capacity a torsional node's reaction takes, needed only where the rotation is
     // at rest; the ends recorded their reactions.
-    auto share = [&](std::size_t j) {
-        const double q = j == 0 ? state_.top_side_friction : j == n ? state_.bit_side_friction : interior_side_friction(j);
-        return capacity_share(q, grid_.node_static[j]);
-    };
-    for (std::size_t k = first_active(0, step, axial_shift_); k < cross_on_axial_.size(); k += 2) {  // active nodes
-        const DepthSample& at = coupling_.torsion_at_axial[k];
-        CrossMotion c = cross_motion(sample_at(at, torsion_contact_.data()), 0.0);
-        if (c.speed == 0.0)
-            c.share = at.weight == 0.0 ? share(at.lower)
-                                       : (1.0 - at.weight) * share(at.lower) + at.weight * share(at.lower + 1);
-        cross_on_axial_[k] = c;
+    double* share = cross_share_on_axial_.half(p);
+    for (std::size_t i = 0; i < m; ++i) {
+        if (w[i] != 0.0) continue;
+        const DepthSample& at = coupling_.torsion_at_axial[k_first + 2 * i];
+        share[i] = at.weight == 0.0 ? torsion_share(at.lower)
+                                    : (1.0 - at.weight) * torsion_share(at.lower) + at.weight * torsion_share(at.lower + 1);
     }
 }
 
 CrossMotion Simulator::axial_cross_at(std::size_t j) const {
-    const ParityArray& v = aspeed_;
-    auto share = [&](std::size_t k) { return capacity_share(areaction_[k], agrid_.node_static[k]); };
     const DepthSample& at = coupling_.axial_at_torsion[j];
-    CrossMotion c = cross_motion(sample_at(at, v), 0.0);
-    if (c.speed == 0.0)  // the share matters only while the axial motion is at rest
-        c.share = at.weight == 0.0 ? share(at.lower)
-                                   : (1.0 - at.weight) * share(at.lower) + at.weight * share(at.lower + 1);
+    CrossMotion c = cross_motion(sample_at(at, aspeed_), 0.0);
+    if (c.speed == 0.0) c.share = axial_share(at);  // the share matters only while the axial motion is at rest
     return c;
 }
 
 void Simulator::axial_as_cross(std::int64_t step) {
-    for (std::size_t j = first_active(0, step); j < cross_on_torsion_.size(); j += 2) cross_on_torsion_[j] = axial_cross_at(j);
+    const std::size_t j_first = first_active(0, step), nodes = grid_.nodes();
+    const unsigned p = j_first & 1u;
+    const std::size_t m = (nodes - j_first + 1) / 2;
+    double* w = cross_speed_on_torsion_.half(p);
+    sample_contact_speeds(coupling_.axial_on_torsion, p, 0, m, aspeed_.even(), w);
+    double* share = cross_share_on_torsion_.half(p);
+    for (std::size_t i = 0; i < m; ++i)
+        if (w[i] == 0.0) share[i] = axial_share(coupling_.axial_at_torsion[j_first + 2 * i]);
 }
 
 void Simulator::step_axial(std::int64_t step) {
@@ -208,13 +234,13 @@ void Simulator::step_axial(std::int64_t step) {
     const std::size_t n = agrid_.segments;
     const double h = grid_.update_interval();
     const bool top_on = active_at(0, step, axial_shift_), bit_on = active_at(n, step, axial_shift_);
-    AxialContact contact_data{nullptr, nullptr, params_.side_friction_transition_speed, &coupling_.axial_law,
-                              &coupling_.axial_joints, &axial_scratch_};
+    AxialContact contact_data{&cross_speed_on_axial_,         &cross_share_on_axial_,
+                              coupling_.axial_radius.data(),  params_.side_friction_transition_speed,
+                              &coupling_.axial_law,           &coupling_.axial_joints,
+                              &axial_scratch_};
     const AxialContact* contact = nullptr;
     if (coupled_friction()) {
         torsion_as_cross(step);
-        contact_data.cross = cross_on_axial_.data();
-        contact_data.radius = coupling_.axial_radius.data();
         contact = &contact_data;
     }
     ParityArray& c = awaves_;
@@ -274,7 +300,8 @@ EndNodeResult Simulator::solve_top_node(double beta_in, const CrossMotion* cross
     Inputs in = state_.inputs;
     in.motor_torque = 0.5 * (state_.top_pending_motor_torque + state_.inputs.motor_torque);
     if (coupled_friction()) {
-        const EndContact contact{cross ? cross : &cross_on_torsion_.front(), coupling_.torsion_radius.front()};
+        const CrossMotion of_step{cross_speed_on_torsion_.front(), cross_share_on_torsion_.front()};
+        const EndContact contact{cross ? cross : &of_step, coupling_.torsion_radius.front()};
         return solve_top(params_, grid_, in, beta_in, speed_.front(), state_.top_wave_torque, &contact);
     }
     return solve_top(params_, grid_, in, beta_in, speed_.front(), state_.top_wave_torque);
@@ -284,7 +311,10 @@ EndNodeResult Simulator::solve_bit_node(double alpha_in, const CrossMotion* cros
     const State& s = state_;
     const double w_bit_old = speed_.back();
     if (axial()) {
-        const EndContact contact_data{coupled_friction() ? (cross ? cross : &cross_on_torsion_.back()) : nullptr,
+        const CrossMotion of_step = coupled_friction() ? CrossMotion{cross_speed_on_torsion_.back(),
+                                                                     cross_share_on_torsion_.back()}
+                                                       : CrossMotion{};
+        const EndContact contact_data{coupled_friction() ? (cross ? cross : &of_step) : nullptr,
                                       coupled_friction() ? coupling_.torsion_radius.back() : 0.0};
         const EndContact* contact = coupled_friction() ? &contact_data : nullptr;
         if (params_.bit_model == static_cast<int>(BitModel::Regenerative)) {
@@ -358,7 +388,9 @@ void Simulator::step() {
     step_ends(top, bit);
     // Interior: transport + node solve with side friction (wave.hpp, or coupled_friction.hpp).
     if (coupled_friction())
-        update_interior_coupled(grid_, coupling_, waves_, speed_, cross_on_torsion_.data(), torsion_scratch_, n);
+        update_coupled_nodes({&coupling_.torsion_law, &coupling_.torsion_joints, false, grid_.segments, nullptr,
+                              &cross_speed_on_torsion_, &cross_share_on_torsion_, &torsion_scratch_},
+                             waves_, speed_, nullptr, n, 0);
     else
         update_interior(grid_, waves_, speed_, params_.side_friction_transition_speed, stick_band(), n);
     s.step = n;

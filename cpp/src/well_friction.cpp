@@ -291,6 +291,7 @@ void refresh(const SegmentContact& c, const std::vector<double>& tension, WellFr
         refresh_law(n + 1, g.node_static.data(), g.node_dynamic.data(), inv_speed->data(), law->c_s.data(),
                     law->c_d.data(), law->drop.data());
         refresh_joints(*joints, w.half_static, w.half_dynamic);
+        split_coupled_capacities(*law);
     }
 }
 

@@ -69,31 +69,42 @@ TEST(resultant_friction_splits_by_the_direction_cosines) {
 
 TEST(batch_solve_equals_the_node_by_node_solve) {
     // Nodes across both branches (the other component moving or at rest), inside and above the transition
-    // band, from warm and cold starts: the vectorised batch gives the scalar solve's speeds to round-off.
-    const std::size_t n = 400;
+    // band, from warm and cold starts, without friction and with R = 0: the vectorised batch (and the scalar
+    // finish of what it leaves) gives the scalar solve's speeds to round-off, and the lattice waves of the
+    // node balance.
+    const std::size_t segs = 801, nodes = segs + 1;
+    const double z = 2.5;  // ζ of every segment
     CoupledNodeLaw law;
-    std::vector<CrossMotion> cross(n);
-    std::vector<double> x_prev(n), x(n);
-    CoupledScratch scratch;
-    scratch.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
+    std::vector<double> speed(nodes), cross_speed(nodes), cross_share(nodes), R(nodes, 0.0);
+    for (std::size_t j = 0; j < nodes; ++j) {
         const double t = static_cast<double>(j);
         law.M.push_back(5.0 + std::fmod(t * 0.37, 3.0));
-        law.c_s.push_back(4.0 + std::fmod(t * 0.11, 2.0));
+        law.c_s.push_back(j % 97 == 5 ? 0.0 : 4.0 + std::fmod(t * 0.11, 2.0));
         law.c_d.push_back(0.6 * law.c_s.back());
-        law.k.push_back(j % 2 ? 0.0635 : 1.0);
+        law.k.push_back(j % 4 == 1 ? 0.0635 : 1.0);
         law.transition.push_back(j % 3 ? 0.0 : 2.0);
         const double v_c = law.transition.back() * law.k.back();
         law.drop.push_back(v_c > 0.0 ? (law.c_s.back() - law.c_d.back()) / v_c : 0.0);
-        cross[j] = {j % 7 == 0 ? 0.0 : 0.3 * std::sin(t), 0.5 * std::cos(t)};
-        scratch.R[j] = 12.0 * std::sin(1.3 * t);
-        x_prev[j] = j % 5 == 0 ? 0.0 : std::cos(0.7 * t);
+        cross_speed[j] = j % 7 == 0 ? 0.0 : std::abs(0.3 * std::sin(t));
+        cross_share[j] = 0.5 * std::cos(t);
+        R[j] = j % 89 == 3 ? 0.0 : 12.0 * std::sin(1.3 * t);
+        speed[j] = j % 5 == 0 ? 0.0 : std::cos(0.7 * t);
     }
-    solve_coupled_nodes(law, 0, n, 1, cross.data(), x_prev.data(), scratch, x.data());
-    for (std::size_t j = 0; j < n; ++j) {
-        const NodeSolution s = solve_coupled_node(law.M[j], scratch.R[j], law.c_s[j], law.c_d[j], law.transition[j],
-                                                  law.k[j], cross[j], x_prev[j]);
+    split_coupled_law(law, std::vector<double>(segs, z), {});
+    // Step 1 updates the odd nodes; node j balances R_j = c[j−1] − c[j].
+    std::vector<double> c(segs, 0.0);
+    for (std::size_t j = 1; j < segs; j += 2) c[j - 1] = R[j];
+    ParityArray lattice(c), x(speed), w(cross_speed), share(cross_share);
+    CoupledScratch scratch;
+    scratch.resize(nodes);
+    update_coupled_nodes({&law, nullptr, false, segs, nullptr, &w, &share, &scratch}, lattice, x, nullptr, 1, 0);
+    for (std::size_t j = 1; j < segs; j += 2) {
+        const NodeSolution s = solve_coupled_node(law.M[j], R[j], law.c_s[j], law.c_d[j], law.transition[j], law.k[j],
+                                                  CrossMotion{cross_speed[j], cross_share[j]}, speed[j]);
         CHECK_NEAR(x[j], s.omega, 1e-13 * (1.0 + std::abs(s.omega)));
         CHECK((x[j] == 0.0) == (s.omega == 0.0));
+        CHECK(lattice[j - 1] == R[j] - 2.0 * z * x[j]);
+        CHECK(lattice[j] == 2.0 * z * x[j]);
     }
+    for (std::size_t j = 0; j < nodes; j += 2) CHECK(x[j] == speed[j]);  // the other parity untouched
 }

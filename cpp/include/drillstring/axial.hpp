@@ -25,11 +25,13 @@ struct CoupledNodeLaw;
 struct CoupledScratch;
 struct JointContact;
 
-// Coupled side friction on the axial grid (side_friction.coupling = 1): the rotation's contact speed and
-// capacity share per axial node, the contact radius per node and the transition speed ω_c [rad/s], the
-// interior nodes' law and working arrays for the batch solve. nullptr: each axial node's own Coulomb law.
+// Coupled side friction on the axial grid (side_friction.coupling = 1): the rotation at each axial node (its
+// contact speed, 0 at rest, and there the share of its static capacity its reaction takes), the contact radius
+// per node and the transition speed ω_c [rad/s], the interior nodes' law and working arrays for the batch
+// solve. nullptr: each axial node's own Coulomb law.
 struct AxialContact {
-    const CrossMotion* cross;
+    const ParityArray* cross_speed;
+    const ParityArray* cross_share;
     const double* radius;
     double omega_c;
     const CoupledNodeLaw* law;

@@ -23,6 +23,16 @@
 // A section joint's node keeps its two half-cells as separate parts (own capacity and radius). Each
 // component's friction does non-negative work on its own speed, so the split dissipates as the law it
 // approximates does; at constant speeds it is the exact law at every node.
+//
+// Batch solve (the ramp, model 0). Every active interior node of a step at once, on the parity storage, with
+// the smooth branch squared so that an iteration needs no square root: for y = |x| in [0, |R|/M] the root of
+// M·y + f(s)·k·y/s = |R| is the root of
+//   P(y) = E²·s² − c²·(k·y)²,   E = |R| − M·y + d·k·y,   s² = (k·y)² + w²,
+// (c, d) = (C_s, (C_s − C_d)/(k·ω_c)) in the band s < k·ω_c, (C_d, 0) beyond: f·k·y = E·s there, and
+// P = −g·s·(E·s + c·k·y) with g the balance above, so P has the sign of −g and the same root in the bracket.
+// A fixed number of safeguarded Newton steps for all nodes (branch-free, so it vectorises); a node whose last
+// step was not below 1e-9 of its speed, whose other component is at rest, or a section joint takes the scalar
+// solve (solve_coupled_node, solve_smooth_parts) from where the batch got to.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -32,6 +42,7 @@
 #include "friction.hpp"
 #include "grid.hpp"
 #include "parameters.hpp"
+#include "parity_array.hpp"
 
 namespace drillstring {
 
@@ -52,10 +63,18 @@ std::vector<DepthSample> locate_depths(const std::vector<double>& at, const std:
 
 // The node law of one grid for the batch solve, per node: M (impedances + viscous), capacities, the contact
 // radius k (1 axially), the transition speed in the node's own units (rad/s, or m/s axially) and the slope
-// of the static → dynamic fall per unit contact speed, (C_s − C_d)/(k·ω_c) (0 without a band).
+// of the static → dynamic fall per unit contact speed, (C_s − C_d)/(k·ω_c) (0 without a band). `lattice`
+// holds the batch's constants on the parity storage, kept equal to these by split_coupled_law.
+struct CoupledLattice {
+    // M, 1/M, C_s, C_d, k, the transition speed, (k·ω_c)², drop; 2ζ of the segments above and below; the joint
+    // at the node (index + 1 in the grid's joints, 0 for none).
+    ParityArray M, inv_M, c_s, c_d, k, transition, contact_transition_sq, drop, two_z_above, two_z_below, joint;
+};
+
 struct CoupledNodeLaw {
     std::vector<double> M, c_s, c_d, k, transition, drop;
     bool stick_band = false;  // side_friction.model 1: every node takes the scalar band solve
+    CoupledLattice lattice;
 };
 
 // A section joint: its node's two half-cells (above, below) with their own capacities and contact radii,
@@ -69,13 +88,35 @@ struct JointContact {
     double cross_radius;  // axial joints: mean radius of the torsional node at the same depth
 };
 
+// The other grid's value at each node of a grid, on the parity storage of both: node i of half p of the
+// target takes (1 − weight)·x[lower] + weight·x[upper], lower and upper slots of the source's storage
+// (upper = lower where the node lies on a source node), as sample_at does.
+struct ParitySamples {
+    std::vector<std::size_t> lower, upper;  // in the target's storage order
+    ParityArray weight;
+};
+
 struct FrictionCoupling {
     std::vector<double> torsion_radius, axial_radius;  // contact radius r per node of each grid, m
+    ParityArray torsion_radius_by_parity;
     std::vector<DepthSample> axial_at_torsion;         // each torsional node located on the axial grid
     std::vector<DepthSample> torsion_at_axial;         // each axial node located on the torsional grid
+    ParitySamples axial_on_torsion, torsion_on_axial;  // the same on the parity storage
     CoupledNodeLaw torsion_law, axial_law;
     std::vector<JointContact> torsion_joints, axial_joints;
 };
+
+// The batch constants of `law` (its lattice) from its per-node vectors; `seg_impedance` ζ per segment of its
+// grid, `joints` its section joints.
+void split_coupled_law(CoupledNodeLaw& law, const std::vector<double>& seg_impedance,
+                       const std::vector<JointContact>& joints);
+// After the capacities changed (a well): C_s, C_d and drop of the lattice again.
+void split_coupled_capacities(CoupledNodeLaw& law);
+
+// The other component's contact speed |u| at the nodes of half p from k0 on (m of them) into out (0 below
+// kContactRestSpeed); `source` the other grid's contact speeds in its storage order.
+void sample_contact_speeds(const ParitySamples& s, unsigned p, std::size_t k0, std::size_t m, const double* source,
+                           double* out);
 
 // One part of a node's contact for the smooth branch: capacities, transition speed in the node's units,
 // contact radius k (1 axially) and the other component's contact speed w ≠ 0 there.
@@ -87,27 +128,36 @@ struct ContactPart {
 // s_h = sqrt(k_h²x² + w_h²), by the safeguarded Newton solve warm-started from x_prev.
 double solve_smooth_parts(double M, double R, const ContactPart* parts, std::size_t count, double x_prev);
 
-// Re-solves the joints of a grid with their two half-cells where the other component moves (the batch took
-// them with one mean radius); `R`, `cross` and `x` as for solve_coupled_nodes. `axial`: the joints of the
-// axial grid (the other component's speed per part is the angular speed times the part's radius).
-// Only the joints active at step n on a lattice shifted by `shift` (wave.hpp) are solved.
-void solve_joints(const CoupledNodeLaw& law, const std::vector<JointContact>& joints, bool axial, const double* R,
-                  const CrossMotion* cross, double* x, std::int64_t n, unsigned shift);
+// A section joint whose other component moves, with its two half-cells (the batch takes one mean radius):
+// x from the start x_start (the batch's estimate); R its node balance. `axial`: a joint of the axial grid (the
+// other component's speed per part is the angular speed times the part's radius).
+double solve_joint(const CoupledNodeLaw& law, const JointContact& jc, bool axial, double R, const CrossMotion& cross,
+                   double x_start);
 
-// Working arrays of the batch solve (one per grid, sized to its nodes; rewritten every step, not state).
+// Working arrays of the batch solve (one per grid, sized to half its nodes; rewritten every step, not state).
 struct CoupledScratch {
-    std::vector<double> R, w, y, step, x;  // x: the torsional speeds in index order (the grid keeps them by parity)
+    std::vector<double> y, flag;  // the batch's |x| per node of the step, and 1 where the scalar solve finishes
     void resize(std::size_t nodes) {
-        for (auto* v : {&R, &w, &y, &step, &x}) v->assign(nodes, 0.0);
+        for (auto* v : {&y, &flag}) v->assign(nodes / 2 + 1, 0.0);
     }
 };
 
-// Nodes j0, j0 + stride, ... < j1 of one grid at once: x_j solves M_j·x + Q_j(x) = R_j with the coupled law, R in
-// scratch.R. The smooth branch runs a fixed three Newton steps for all nodes together (branch-free, so it
-// vectorises); a node whose last step was not below 1e-9 of its speed, whose other component is at rest or
-// whose R is 0 takes solve_coupled_node. x may alias x_prev.
-void solve_coupled_nodes(const CoupledNodeLaw& law, std::size_t j0, std::size_t j1, std::size_t stride,
-                         const CrossMotion* cross, const double* x_prev, CoupledScratch& scratch, double* x);
+// One grid's interior nodes active at step n (lattice shift `shift`) with the coupled law, in place on its
+// lattice waves c: node j balances R = c[j−1] − c[j] (+ weight[j], axially), and sends c[j−1] − 2ζ_{j−1}·x up and
+// c[j] + 2ζ_j·x down; x into speed, the reaction R − M·x into reaction (when not nullptr). The other component
+// per node: its contact speed (0 at rest) and, where at rest, its capacity share (coupled_friction.hpp).
+struct CoupledGrid {
+    const CoupledNodeLaw* law;
+    const std::vector<JointContact>* joints;
+    bool axial;
+    std::size_t segments;
+    const ParityArray* weight;  // nullptr: none (torsion)
+    const ParityArray* cross_speed;
+    const ParityArray* cross_share;
+    CoupledScratch* scratch;
+};
+void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& speed, ParityArray* reaction,
+                          std::int64_t n, unsigned shift);
 
 FrictionCoupling build_friction_coupling(const Parameters& p, const Grid& g, const AxialGrid& a);
 
@@ -151,10 +201,5 @@ inline double disc_remainder(double share) { return std::sqrt(std::max(0.0, 1.0 
 inline double capacity_share(double reaction, double c_s) {
     return c_s > 0.0 ? std::clamp(reaction / c_s, -1.0, 1.0) : 0.0;
 }
-
-// The torsional interior nodes active at step n with the coupled law, in place on the lattice waves c
-// (wave.hpp): `cross` per torsional node (0..N).
-void update_interior_coupled(const Grid& g, const FrictionCoupling& c, ParityArray& lattice, ParityArray& speed,
-                             const CrossMotion* cross, CoupledScratch& scratch, std::int64_t n);
 
 }  // namespace drillstring

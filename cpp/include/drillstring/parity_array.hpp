@@ -56,6 +56,9 @@ public:
 
     bool operator==(const ParityArray& o) const { return size_ == o.size_ && data_ == o.data_; }
 
+    // Where index j of an array of n values is stored (the offset from even()).
+    static std::size_t slot_of(std::size_t j, std::size_t n) { return (j & 1u) ? (n + 1) / 2 + (j >> 1) : (j >> 1); }
+
 private:
     std::size_t slot(std::size_t j) const { return (j & 1u) ? odd_start_ + (j >> 1) : (j >> 1); }
     std::vector<double> data_;

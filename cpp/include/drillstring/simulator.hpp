@@ -120,9 +120,11 @@ private:
     // Coupled friction: the grids located on each other, and per-step scratch (rewritten before each read
     // within a step, so not part of the state).
     FrictionCoupling coupling_;
-    std::vector<CrossMotion> cross_on_axial_, cross_on_torsion_;  // the other component per node
-    std::vector<double> torsion_contact_;                           // r·ω per torsional node
-    CoupledScratch torsion_scratch_, axial_scratch_;                 // working arrays of the batch solves
+    // The other component per node, by parity: its contact speed (0 at rest) and, where at rest, the share of
+    // its static capacity its reaction takes.
+    ParityArray cross_speed_on_axial_, cross_share_on_axial_, cross_speed_on_torsion_, cross_share_on_torsion_;
+    ParityArray torsion_contact_;                    // r·ω per torsional node
+    CoupledScratch torsion_scratch_, axial_scratch_;  // working arrays of the batch solves
     void step_axial(std::int64_t n);  // the axial half of step n: waves, top, bit (before the torsional nodes)
     // What node j sent into the segment below (α) and above (β) at its last update, recovered from the
     // lattice waves and the speeds of its neighbours.
@@ -136,11 +138,13 @@ private:
     // outputs(): adds the interior nodes' side friction and the segments' c²/(2ζ) to the totals, each in node
     // order (only those asked for).
     void add_string_sums(bool side_friction, bool wave_energy, double& friction, double& energy) const;
-    // cross_on_axial_ of the axial nodes active at step n from the torsional state at the start of the step;
-    // cross_on_torsion_ of the torsional nodes active at step n from the axial state just stepped.
+    // The rotation at the axial nodes active at step n from the torsional state at the start of the step; the
+    // axial motion at the torsional nodes active at step n from the axial state just stepped.
     void torsion_as_cross(std::int64_t n);
     void axial_as_cross(std::int64_t n);
     CrossMotion axial_cross_at(std::size_t j) const;  // the axial motion at torsional node j, from the state
+    double torsion_share(std::size_t j) const;       // the capacity share of torsional node j's reaction
+    double axial_share(const DepthSample& at) const;  // that of the axial reactions at a torsional node
     // Pieces of a torsional step, shared by step() and step_pair().
     // `cross`: the axial motion at the node (coupled friction); nullptr takes that of the step.
     EndNodeResult solve_top_node(double beta_in, const CrossMotion* cross = nullptr) const;
