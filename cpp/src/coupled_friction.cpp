@@ -98,8 +98,14 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
         const double free_speed = r * inv_m[i];  // also the bracket's top: the friction only brakes
         double lo = 0.0, hi = free_speed;
         const double axp = std::abs(xp);
-        // From the previous speed when it points the same way; else from the lower bound (|R| − C_s)/M.
+        // From the previous speed when it points the same way; else from the lower bound (|R| − C_s)/M. Axially
+        // from the balance with the previous reaction, (R − Q_prev)/M: off only by the change of the friction
+        // over the step, a small share of M·Δv (the friction's slope is far below M).
         double y = pick(xp * R > 0.0 && axp < hi, axp, std::max(0.0, (r - c_s) * inv_m[i]));
+        if (kAxial) {
+            const double predicted = (R - q[i]) * inv_m[i];
+            y = pick(predicted * R > 0.0 && std::abs(predicted) < hi, std::abs(predicted), y);
+        }
         double step = inf, left = inf;
         for (int it = 0; it < kBatchNewtonSteps; ++it) {
             const double ky = k * y;
@@ -444,6 +450,40 @@ void sample_contact_speeds(const ParitySamples& s, unsigned p, std::size_t k0, s
     sample_speeds(m, s.lower.data() + off, s.upper.data() + off, s.weight.half(p) + k0, source, out);
 }
 
+namespace {
+
+// The raw bits of x[i]: 0 exactly for +0.0 (flags are 0.0 or 1.0; speeds at rest are +0.0, see cross_motion).
+inline std::uint64_t bits(const double* x, std::size_t i) {
+    std::uint64_t u;
+    std::memcpy(&u, x + i, sizeof u);
+    return u;
+}
+
+// The end of the run from i on of nodes whose speed w is (rest) or is not 0, four at a time where it can.
+std::size_t run_end(const double* w, std::size_t i, std::size_t m, bool rest) {
+    std::size_t e = i + 1;
+    for (; e + 4 <= m; e += 4) {
+        const bool zero0 = bits(w, e) == 0, zero1 = bits(w, e + 1) == 0, zero2 = bits(w, e + 2) == 0,
+                   zero3 = bits(w, e + 3) == 0;
+        if (rest ? !(zero0 && zero1 && zero2 && zero3) : (zero0 || zero1 || zero2 || zero3)) break;
+    }
+    while (e < m && (bits(w, e) == 0) == rest) ++e;
+    return e;
+}
+
+// The first flagged node from i on (m if none), eight at a time.
+std::size_t next_flagged(const double* flag, std::size_t i, std::size_t m) {
+    for (; i + 8 <= m; i += 8) {
+        std::uint64_t any = 0;
+        for (std::size_t h = 0; h < 8; ++h) any |= bits(flag, i + h);
+        if (any) break;
+    }
+    while (i < m && bits(flag, i) == 0) ++i;
+    return i;
+}
+
+}  // namespace
+
 void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& speed, ParityArray* reaction,
                           std::int64_t n, unsigned shift) {
     const std::size_t segs = g.segments, j0 = first_active(1, n, shift);
@@ -489,9 +529,8 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
         // Runs of nodes whose other component moves, and of nodes where it rests (a stuck stretch), each
         // vectorised; the resting law needs no scalar finish.
         for (std::size_t i = 0; i < m;) {
-            const bool rest = w[i] == 0.0;
-            std::size_t e = i + 1;
-            while (e < m && (w[e] == 0.0) == rest) ++e;
+            const bool rest = bits(w, i) == 0;
+            const std::size_t e = run_end(w, i, m, rest);
             const BatchStreams run = shifted(st, i);
             if (rest) {
                 (g.axial ? axial_resting : torsion_resting)(e - i, run);
@@ -505,7 +544,10 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
     // The rest node by node: the band's branches (model 1), joints whose other component moves, and nodes the
     // batch's steps left unconverged (on from where they got to).
     for (std::size_t i = 0; i < m; ++i) {
-        if (!law.stick_band && flag[i] == 0.0) continue;
+        if (!law.stick_band) {
+            i = next_flagged(flag, i, m);
+            if (i == m) break;
+        }
         const std::size_t j = j0 + 2 * i;
         const double alpha = a[i], beta = b[i];
         const double R = weight ? alpha - beta + weight[i] : alpha - beta;
