@@ -54,16 +54,19 @@ inline double pick(bool take, double if_true, double if_false) {
     return out;
 }
 
-// Newton steps of the batch: enough from the previous speed (the problems are well conditioned, the friction
-// slope far below M) for the last step to be below kConverged of the speed at almost every node.
-constexpr int kBatchNewtonSteps = 2;
+// Newton steps of a batch pass: from the predicted speed (below) one step leaves round-off at most nodes of a
+// well-resolved string (the problems are well conditioned, the friction's slope far below M); where it does not,
+// a second pass takes another.
+constexpr int kBatchNewtonSteps = 1;
 constexpr double kConverged = 1e-9;  // as solve_smooth_parts: exact to round-off past this step
-constexpr double kRoundOff = 5e-17;  // or when the error the last step leaves is below this share of the speed
+constexpr double kRoundOff = 5e-17;   // or when the error the last step leaves is below this share of the speed
+constexpr double kShortStep = 1e-2;  // a step this share of s/k or shorter: g'' the same over it
 
 // A run of consecutive active nodes of one grid: node i reads its slots a[i] (j−1) and b[i] (j), its previous
 // speed x[i] and its constants at index i.
 struct BatchStreams {
     double *a, *b, *x, *q;  // q: the reactions (axial), else nullptr
+    const double *x_up, *x_down;  // the speeds of nodes j − 1 and j + 1 (the other parity)
     const double *weight;   // axial: W_j, else nullptr
     const double *w, *share, *M, *inv_m, *cs, *cd, *k, *transition, *vc2, *drop, *two_za, *two_zb, *joint;
     double *y, *flag;
@@ -71,6 +74,7 @@ struct BatchStreams {
 
 #define DS_BATCH_POINTERS                                                                                       \
     double *__restrict a, double *__restrict b, double *__restrict x, double *__restrict q,                     \
+        const double *__restrict x_up, const double *__restrict x_down,                                         \
         const double *__restrict weight, const double *__restrict w_other, const double *__restrict share,      \
         const double *__restrict M, const double *__restrict inv_m, const double *__restrict cs,                \
         const double *__restrict cd, const double *__restrict kk, const double *__restrict transition,          \
@@ -78,17 +82,19 @@ struct BatchStreams {
         const double *__restrict two_zb, const double *__restrict joint, double *__restrict y_out,              \
         double *__restrict flag
 #define DS_BATCH_FIELDS                                                                                          \
-    s.a, s.b, s.x, s.q, s.weight, s.w, s.share, s.M, s.inv_m, s.cs, s.cd, s.k, s.transition, s.vc2, s.drop,      \
+    s.a, s.b, s.x, s.q, s.x_up, s.x_down, s.weight, s.w, s.share, s.M, s.inv_m, s.cs, s.cd, s.k, s.transition, s.vc2, s.drop,      \
         s.two_za, s.two_zb, s.joint, s.y, s.flag
 
 // The other component moving (w > 0): the smooth branch by Newton steps on g = M·y + f(s)·k·y/s − |R|, each as
 // (g·s³)/(g'·s³), one square root and one division. Where the node is done it writes x[i], a[i], b[i] (and
 // q[i]), else flag[i] = 1 and y[i] = where the steps got to. A step δ leaves an error of about g''·δ²/(2g'),
-// |g''| ≤ 3·c·k³·(k·y)·w²/s⁵ from the direction cosine's curvature: done when that is below kRoundOff of y
-// (or the step itself below kConverged), so two steps from the previous speed suffice at almost every node.
-template <bool kAxial>
+// |g''| = 3·c·k³·(k·y)·w²/s⁵ from the direction cosine's curvature (f is piecewise linear in s): done when that
+// is below kRoundOff of y (or the step itself below kConverged).
+//
+// kAgain: a further step for the nodes still flagged, from where they got to (the others are left as they are).
+template <bool kAxial, bool kAgain>
 static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
-    (void)share, (void)transition;  // the resting law's
+    (void)share, (void)transition, (void)q;  // the resting law's
     constexpr double inf = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
@@ -97,15 +103,15 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
         const double d_band = drop[i], v2 = vc2[i], xp = x[i];
         const double free_speed = r * inv_m[i];  // also the bracket's top: the friction only brakes
         double lo = 0.0, hi = free_speed;
-        const double axp = std::abs(xp);
-        // From the previous speed when it points the same way; else from the lower bound (|R| − C_s)/M. Axially
-        // from the balance with the previous reaction, (R − Q_prev)/M: off only by the change of the friction
-        // over the step, a small share of M·Δv (the friction's slope is far below M).
-        double y = pick(xp * R > 0.0 && axp < hi, axp, std::max(0.0, (r - c_s) * inv_m[i]));
-        if (kAxial) {
-            const double predicted = (R - q[i]) * inv_m[i];
-            y = pick(predicted * R > 0.0 && std::abs(predicted) < hi, std::abs(predicted), y);
-        }
+        // Predicted with the friction of the node's last update: R − Q_prev over M, Q_prev recovered from the slots
+        // and the neighbours' speeds (what they sent since: wave.hpp), so off only by the change of the friction
+        // over the step, a small share of M·Δx (the friction's slope is far below M). Else from the lower bound
+        // (|R| − C_s)/M.
+        const double predicted =
+            (two_za[i] * x_up[i] + two_zb[i] * x_down[i] + (mass - two_za[i] - two_zb[i]) * xp) * inv_m[i];
+        double y = kAgain ? y_out[i]
+                          : pick(predicted * R > 0.0 && std::abs(predicted) < hi, std::abs(predicted),
+                                 std::max(0.0, (r - c_s) * inv_m[i]));
         double step = inf, left = inf;
         for (int it = 0; it < kBatchNewtonSteps; ++it) {
             const double ky = k * y;
@@ -123,21 +129,29 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
             const bool inside = den > 0.0 && newton >= lo && newton <= hi;
             const double next = pick(inside, newton, 0.5 * (lo + hi));
             step = pick(inside, std::abs(next - y), inf);
-            // (the error the step leaves − kRoundOff·y)·2g'·s⁵: ≤ 0 when done
-            left = 3.0 * c * k * k * k * ky * w2 * step * step - 2.0 * kRoundOff * den * s2 * next;
+            // (the error the step leaves − kRoundOff·y)·2g'·s⁵: ≤ 0 when done. g'' is proportional to k·y, taken at
+            // the larger end of the step; its other factors hold for a step short against s/k that does not cross
+            // the band's edge (a kink of g).
+            const double k_next = k * next;
+            const bool smooth = k * step <= kShortStep * sq && (k_next * k_next + w2 < v2) == band;
+            left = pick(smooth,
+                        3.0 * c * k * k * k * std::max(ky, k_next) * w2 * step * step -
+                            2.0 * kRoundOff * den * s2 * next,
+                        inf);
             y = next;
         }
         // Without friction (C_s = 0) the node is free; R = 0 leaves it at rest.
         const bool solved = step <= kConverged * y || left <= 0.0;
-        const bool done = joint[i] == 0.0 && (r == 0.0 || c_s <= 0.0 || solved);
+        const bool pending = !kAgain || flag[i] != 0.0;
+        const bool done = pending && joint[i] == 0.0 && (r == 0.0 || c_s <= 0.0 || solved);
         const double y_new = pick(c_s <= 0.0, free_speed, y);
         const double v = pick(r > 0.0, std::copysign(y_new, R), 0.0);
         x[i] = pick(done, v, xp);
         a[i] = pick(done, alpha - two_za[i] * v, alpha);
         b[i] = pick(done, beta + two_zb[i] * v, beta);
         if (kAxial) q[i] = pick(done, R - mass * v, q[i]);
-        y_out[i] = y;
-        flag[i] = pick(done, 0.0, 1.0);
+        y_out[i] = pick(pending, y, y_out[i]);
+        flag[i] = pick(pending && !done, 1.0, 0.0);
     }
 }
 
@@ -145,7 +159,8 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
 // closed form (coulomb_node_speed with coulomb_constants written out, the same operations, branch-free).
 template <bool kAxial>
 static inline __attribute__((always_inline)) void resting_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
-    (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint, (void)y_out, (void)flag;  // the moving law's
+    (void)x_up, (void)x_down, (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint, (void)y_out,
+        (void)flag;  // the moving law's
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
         const double R = kAxial ? alpha - beta + weight[i] : alpha - beta;
@@ -167,12 +182,16 @@ static inline __attribute__((always_inline)) void resting_nodes_body(std::size_t
 }
 #define DS_BATCH_PARAMS (std::size_t m, const BatchStreams& s)
 #define DS_BATCH_ARGS (m, s)
-DS_KERNEL void torsion_moving_kernel DS_BATCH_PARAMS { moving_nodes_body<false>(m, DS_BATCH_FIELDS); }
-DS_KERNEL void axial_moving_kernel DS_BATCH_PARAMS { moving_nodes_body<true>(m, DS_BATCH_FIELDS); }
+DS_KERNEL void torsion_moving_kernel DS_BATCH_PARAMS { moving_nodes_body<false, false>(m, DS_BATCH_FIELDS); }
+DS_KERNEL void axial_moving_kernel DS_BATCH_PARAMS { moving_nodes_body<true, false>(m, DS_BATCH_FIELDS); }
+DS_KERNEL void torsion_moving_again_kernel DS_BATCH_PARAMS { moving_nodes_body<false, true>(m, DS_BATCH_FIELDS); }
+DS_KERNEL void axial_moving_again_kernel DS_BATCH_PARAMS { moving_nodes_body<true, true>(m, DS_BATCH_FIELDS); }
 DS_KERNEL void torsion_resting_kernel DS_BATCH_PARAMS { resting_nodes_body<false>(m, DS_BATCH_FIELDS); }
 DS_KERNEL void axial_resting_kernel DS_BATCH_PARAMS { resting_nodes_body<true>(m, DS_BATCH_FIELDS); }
 DS_DISPATCHED(torsion_moving, DS_BATCH_PARAMS, DS_BATCH_ARGS)
 DS_DISPATCHED(axial_moving, DS_BATCH_PARAMS, DS_BATCH_ARGS)
+DS_DISPATCHED(torsion_moving_again, DS_BATCH_PARAMS, DS_BATCH_ARGS)
+DS_DISPATCHED(axial_moving_again, DS_BATCH_PARAMS, DS_BATCH_ARGS)
 DS_DISPATCHED(torsion_resting, DS_BATCH_PARAMS, DS_BATCH_ARGS)
 DS_DISPATCHED(axial_resting, DS_BATCH_PARAMS, DS_BATCH_ARGS)
 #undef DS_BATCH_PARAMS
@@ -183,7 +202,7 @@ DS_DISPATCHED(axial_resting, DS_BATCH_PARAMS, DS_BATCH_ARGS)
 // The streams from node i of the run on.
 BatchStreams shifted(const BatchStreams& s, std::size_t i) {
     auto at = [i](auto* p) { return p ? p + i : p; };
-    return {at(s.a),  at(s.b),      at(s.x),          at(s.q),      at(s.weight), at(s.w),
+    return {at(s.a),  at(s.b),      at(s.x),          at(s.q),      at(s.x_up),   at(s.x_down), at(s.weight), at(s.w),
             at(s.share), at(s.M),   at(s.inv_m),      at(s.cs),     at(s.cd),     at(s.k),
             at(s.transition), at(s.vc2), at(s.drop),  at(s.two_za), at(s.two_zb), at(s.joint),
             at(s.y),  at(s.flag)};
@@ -471,6 +490,12 @@ std::size_t run_end(const double* w, std::size_t i, std::size_t m, bool rest) {
     return e;
 }
 
+std::size_t count_flagged(const double* flag, std::size_t m) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < m; ++i) n += bits(flag, i) != 0;
+    return n;
+}
+
 // The first flagged node from i on (m if none), eight at a time.
 std::size_t next_flagged(const double* flag, std::size_t i, std::size_t m) {
     for (; i + 8 <= m; i += 8) {
@@ -497,10 +522,14 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
     auto at = [&](const ParityArray& x) { return x.half(p) + k0; };
     const CoupledNodeLaw& law = *g.law;
     const CoupledLattice& l = law.lattice;
+    // Node j's neighbours j − 1, j + 1 in the other half: j = 2k + 1 at even[k], even[k + 1]; j = 2k at odd[k − 1], odd[k].
+    const double* x_up = p ? speed.even() + k0 : speed.odd() + k0 - 1;
     const BatchStreams st{a,
                           b,
                           speed.half(p) + k0,
                           reaction ? reaction->half(p) + k0 : nullptr,
+                          x_up,
+                          x_up + 1,
                           g.weight ? at(*g.weight) : nullptr,
                           at(*g.cross_speed),
                           at(*g.cross_share),
@@ -536,7 +565,11 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
                 (g.axial ? axial_resting : torsion_resting)(e - i, run);
                 for (std::size_t h = i; h < e; ++h) flag[h] = 0.0;
             } else {
+                // One Newton step for every node; another vectorised one where more than a sixteenth of the run
+                // needs it (a scalar finish costs about as much as a vector step for sixteen nodes).
                 (g.axial ? axial_moving : torsion_moving)(e - i, run);
+                if (16 * count_flagged(flag + i, e - i) > e - i)
+                    (g.axial ? axial_moving_again : torsion_moving_again)(e - i, run);
             }
             i = e;
         }
