@@ -432,13 +432,6 @@ double coupled_sliding_reaction(double x, double c_s, double c_d, double omega_c
     return sign_of(x) * coupled_smooth_reaction(std::abs(x), c_s, c_d, omega_c, k, std::abs(cross.speed), slope);
 }
 
-void split_coupled_capacities(CoupledNodeLaw& law) {
-    CoupledLattice& l = law.lattice;
-    l.c_s.assign(law.c_s);
-    l.c_d.assign(law.c_d);
-    l.drop.assign(law.drop);
-}
-
 void split_coupled_law(CoupledNodeLaw& law, const std::vector<double>& seg_impedance,
                        const std::vector<JointContact>& joints) {
     const std::size_t nodes = law.M.size();
@@ -460,7 +453,9 @@ void split_coupled_law(CoupledNodeLaw& law, const std::vector<double>& seg_imped
     l.two_z_above.assign(za);
     l.two_z_below.assign(zb);
     l.joint.assign(joint);
-    split_coupled_capacities(law);
+    l.c_s.assign(law.c_s);
+    l.c_d.assign(law.c_d);
+    l.drop.assign(law.drop);
 }
 
 void sample_contact_speeds(const ParitySamples& s, unsigned p, std::size_t k0, std::size_t m, const double* source,
@@ -581,22 +576,20 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
             i = next_flagged(flag, i, m);
             if (i == m) break;
         }
-        const std::size_t j = j0 + 2 * i;
         const double alpha = a[i], beta = b[i];
         const double R = weight ? alpha - beta + weight[i] : alpha - beta;
         const CrossMotion cross{w[i], share[i]};
         const bool band = law.stick_band;
         const double start = !band && cross.speed != 0.0 && std::isfinite(y[i]) && y[i] > 0.0 ? std::copysign(y[i], R)
                                                                                               : x[i];
-        double v = solve_coupled_node(law.M[j], R, law.c_s[j], law.c_d[j], law.transition[j], law.k[j], cross, start,
-                                      band)
-                       .omega;
+        double v =
+            solve_coupled_node(st.M[i], R, st.cs[i], st.cd[i], st.transition[i], st.k[i], cross, start, band).omega;
         if (joint[i] != 0.0 && cross.speed != 0.0)
             v = solve_joint(law, (*g.joints)[static_cast<std::size_t>(joint[i]) - 1], g.axial, R, cross, v);
         x[i] = v;
         a[i] = alpha - st.two_za[i] * v;
         b[i] = beta + st.two_zb[i] * v;
-        if (q) q[i] = R - law.M[j] * v;
+        if (q) q[i] = R - st.M[i] * v;
     }
 }
 

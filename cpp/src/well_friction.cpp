@@ -109,20 +109,21 @@ DS_DISPATCHED(lump_nodes, (std::size_t segs, const double* hs, const double* hd,
                double* ad),
               (segs, hs, hd, ns, nd, as, ad))
 
-// c_s, c_d and drop of a coupled node law from the node capacities; inv_v the inverse transition contact
-// speed 1/(k·ω_c) per node (0 without a band).
-DS_KERNEL void refresh_law_kernel(std::size_t n, const double* __restrict cs, const double* __restrict cd,
-                           const double* __restrict inv_v, double* __restrict law_cs, double* __restrict law_cd,
-                           double* __restrict drop) {
-    for (std::size_t j = 0; j < n; ++j) {
-        law_cs[j] = cs[j];
-        law_cd[j] = cd[j];
-        drop[j] = (cs[j] - cd[j]) * inv_v[j];
+// C_s, C_d and drop of a coupled node law's lattice (its parity storage) from the node capacities, one half at a
+// time: node j = 2k + p of the n nodes at index k of half p; inv_v the inverse transition contact speed 1/(k·ω_c)
+// per node (0 without a band).
+DS_KERNEL void refresh_law_kernel(std::size_t n, unsigned p, const double* __restrict cs, const double* __restrict cd,
+                                  const double* __restrict inv_v, double* __restrict law_cs, double* __restrict law_cd,
+                                  double* __restrict drop) {
+    for (std::size_t k = 0, j = p; j < n; ++k, j += 2) {
+        law_cs[k] = cs[j];
+        law_cd[k] = cd[j];
+        drop[k] = (cs[j] - cd[j]) * inv_v[j];
     }
 }
-DS_DISPATCHED(refresh_law, (std::size_t n, const double* cs, const double* cd, const double* inv_v, double* law_cs,
-               double* law_cd, double* drop),
-              (n, cs, cd, inv_v, law_cs, law_cd, drop))
+DS_DISPATCHED(refresh_law, (std::size_t n, unsigned p, const double* cs, const double* cd, const double* inv_v,
+                            double* law_cs, double* law_cd, double* drop),
+              (n, p, cs, cd, inv_v, law_cs, law_cd, drop))
 
 std::vector<double> inverse_contact_speed(const CoupledNodeLaw& law) {
     std::vector<double> inv(law.k.size(), 0.0);
@@ -288,10 +289,11 @@ void refresh(const SegmentContact& c, const std::vector<double>& tension, WellFr
                     g.node_dynamic_above);
     if (law) {
         if (inv_speed->size() != law->k.size()) *inv_speed = inverse_contact_speed(*law);
-        refresh_law(n + 1, g.node_static.data(), g.node_dynamic.data(), inv_speed->data(), law->c_s.data(),
-                    law->c_d.data(), law->drop.data());
+        CoupledLattice& l = law->lattice;
+        for (unsigned p = 0; p < 2; ++p)
+            refresh_law(n + 1, p, g.node_static.data(), g.node_dynamic.data(), inv_speed->data(), l.c_s.half(p),
+                        l.c_d.half(p), l.drop.half(p));
         refresh_joints(*joints, w.half_static, w.half_dynamic);
-        split_coupled_capacities(*law);
     }
 }
 
@@ -300,13 +302,13 @@ void refresh(const SegmentContact& c, const std::vector<double>& tension, WellFr
 void refresh_torsion_capacities(WellFriction& w, Grid& g, FrictionCoupling* coupling) {
     refresh(w.torsion, w.torsion_tension, w, g, coupling ? &coupling->torsion_law : nullptr,
             &w.torsion_inv_contact_speed, coupling ? &coupling->torsion_joints : nullptr);
-    split_node_friction(g);
+    if (!coupling) split_node_friction(g);  // the coupled batch reads its own lattice (refreshed above)
 }
 
 void refresh_axial_capacities(WellFriction& w, AxialGrid& a, FrictionCoupling* coupling) {
     refresh(w.axial, w.axial_tension, w, a, coupling ? &coupling->axial_law : nullptr, &w.axial_inv_contact_speed,
             coupling ? &coupling->axial_joints : nullptr);
-    split_axial_friction(a);
+    if (!coupling) split_axial_friction(a);
 }
 
 }  // namespace drillstring

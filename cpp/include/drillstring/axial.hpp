@@ -60,7 +60,7 @@ struct AxialGrid {
     // The interior kernel's per-node constants in the parity storage (parity_array.hpp): W_j, C_s, C_d,
     // M_j = ζ_{j−1} + ζ_j + d_j, 1/M_j, 2ζ_{j−1} and 2ζ_j (0 where an end has no segment); and ζ per segment.
     // Kept equal to the vectors above by split_axial_nodes (C_s, C_d by split_axial_friction, whenever a
-    // well's capacities change).
+    // well's capacities change; not with coupled friction, whose batch keeps its own).
     ParityArray lattice_weight, lattice_static, lattice_dynamic, lattice_mass, lattice_inv_mass, lattice_two_z_above,
         lattice_two_z_below, lattice_seg_impedance;
     bool free_interior_node = false;  // some interior node has no side friction (C_s ≤ 0): v = R/M there

@@ -64,7 +64,8 @@ std::vector<DepthSample> locate_depths(const std::vector<double>& at, const std:
 // The node law of one grid for the batch solve, per node: M (impedances + viscous), capacities, the contact
 // radius k (1 axially), the transition speed in the node's own units (rad/s, or m/s axially) and the slope
 // of the static → dynamic fall per unit contact speed, (C_s − C_d)/(k·ω_c) (0 without a band). `lattice`
-// holds the batch's constants on the parity storage, kept equal to these by split_coupled_law.
+// holds the batch's constants on the parity storage, made from these by split_coupled_law; a well refreshes
+// its capacities (C_s, C_d, drop) there only (refresh_torsion/axial_capacities), so the solves read the lattice.
 struct CoupledLattice {
     // M, 1/M, C_s, C_d, k, the transition speed, (k·ω_c)², drop; 2ζ of the segments above and below; the joint
     // at the node (index + 1 in the grid's joints, 0 for none).
@@ -110,8 +111,6 @@ struct FrictionCoupling {
 // grid, `joints` its section joints.
 void split_coupled_law(CoupledNodeLaw& law, const std::vector<double>& seg_impedance,
                        const std::vector<JointContact>& joints);
-// After the capacities changed (a well): C_s, C_d and drop of the lattice again.
-void split_coupled_capacities(CoupledNodeLaw& law);
 
 // The other component's contact speed |u| at the nodes of half p from k0 on (m of them) into out (0 below
 // kContactRestSpeed); `source` the other grid's contact speeds in its storage order.

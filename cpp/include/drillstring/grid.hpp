@@ -36,7 +36,7 @@ struct Grid {
     // The part of C_s, C_d that comes from the half-cell above the node (segment j−1); the rest is from below.
     std::vector<double> node_static_above, node_dynamic_above;
     // node_static and node_dynamic in the parity storage of the interior kernels (wave.hpp), kept equal to them
-    // by split_node_friction.
+    // by split_node_friction (not refreshed with coupled friction, whose batch keeps its own: coupled_friction.hpp).
     ParityArray lattice_static, lattice_dynamic;
 
     std::size_t nodes() const { return segments + 1; }

@@ -20,7 +20,11 @@ public:
         size_ = in_index_order.size();
         odd_start_ = (size_ + 1) / 2;
         data_.resize(size_);
-        for (std::size_t j = 0; j < size_; ++j) data_[slot(j)] = in_index_order[j];
+        // One loop per half (no parity test per value): capacities are split again at every step of a well case.
+        const double* in = in_index_order.data();
+        double* out = data_.data();
+        for (std::size_t k = 0; k < odd_start_; ++k) out[k] = in[2 * k];
+        for (std::size_t k = 0; k < size_ / 2; ++k) out[odd_start_ + k] = in[2 * k + 1];
     }
     void assign(std::size_t n, double value) {
         size_ = n;
