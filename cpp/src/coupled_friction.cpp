@@ -58,6 +58,7 @@ inline double pick(bool take, double if_true, double if_false) {
 // well-resolved string (the problems are well conditioned, the friction's slope far below M); where it does not,
 // a second pass takes another.
 constexpr int kBatchNewtonSteps = 1;
+constexpr int kBatchPasses = 4;  // at most, before the scalar finish
 constexpr double kConverged = 1e-9;  // as solve_smooth_parts: exact to round-off past this step
 constexpr double kRoundOff = 5e-17;   // or when the error the last step leaves is below this share of the speed
 constexpr double kShortStep = 1e-2;  // a step this share of s/k or shorter: g'' the same over it
@@ -560,10 +561,10 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
                 (g.axial ? axial_resting : torsion_resting)(e - i, run);
                 for (std::size_t h = i; h < e; ++h) flag[h] = 0.0;
             } else {
-                // One Newton step for every node; another vectorised one where more than a sixteenth of the run
-                // needs it (a scalar finish costs about as much as a vector step for sixteen nodes).
+                // One Newton step for every node; further vectorised ones while more than a sixteenth of the run
+                // needs them (a scalar finish costs about as much as a vector step for sixteen nodes).
                 (g.axial ? axial_moving : torsion_moving)(e - i, run);
-                if (16 * count_flagged(flag + i, e - i) > e - i)
+                for (int pass = 1; pass < kBatchPasses && 16 * count_flagged(flag + i, e - i) > e - i; ++pass)
                     (g.axial ? axial_moving_again : torsion_moving_again)(e - i, run);
             }
             i = e;
