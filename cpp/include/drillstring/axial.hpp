@@ -25,11 +25,13 @@ struct CoupledNodeLaw;
 struct CoupledScratch;
 struct JointContact;
 
-// Coupled side friction on the axial grid (side_friction.coupling = 1): the rotation's contact speed and
-// capacity share per axial node, the contact radius per node and the transition speed ω_c [rad/s], the
-// interior nodes' law and working arrays for the batch solve. nullptr: each axial node's own Coulomb law.
+// Coupled side friction on the axial grid (side_friction.coupling = 1): the rotation at each axial node (its
+// contact speed, 0 at rest, and there the share of its static capacity its reaction takes), the contact radius
+// per node and the transition speed ω_c [rad/s], the interior nodes' law and working arrays for the batch
+// solve. nullptr: each axial node's own Coulomb law.
 struct AxialContact {
-    const CrossMotion* cross;
+    const ParityArray* cross_speed;
+    const ParityArray* cross_share;
     const double* radius;
     double omega_c;
     const CoupledNodeLaw* law;
@@ -58,7 +60,7 @@ struct AxialGrid {
     // The interior kernel's per-node constants in the parity storage (parity_array.hpp): W_j, C_s, C_d,
     // M_j = ζ_{j−1} + ζ_j + d_j, 1/M_j, 2ζ_{j−1} and 2ζ_j (0 where an end has no segment); and ζ per segment.
     // Kept equal to the vectors above by split_axial_nodes (C_s, C_d by split_axial_friction, whenever a
-    // well's capacities change).
+    // well's capacities change; not with coupled friction, whose batch keeps its own).
     ParityArray lattice_weight, lattice_static, lattice_dynamic, lattice_mass, lattice_inv_mass, lattice_two_z_above,
         lattice_two_z_below, lattice_seg_impedance;
     bool free_interior_node = false;  // some interior node has no side friction (C_s ≤ 0): v = R/M there

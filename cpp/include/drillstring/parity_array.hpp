@@ -20,7 +20,11 @@ public:
         size_ = in_index_order.size();
         odd_start_ = (size_ + 1) / 2;
         data_.resize(size_);
-        for (std::size_t j = 0; j < size_; ++j) data_[slot(j)] = in_index_order[j];
+        // One loop per half (no parity test per value): capacities are split again at every step of a well case.
+        const double* in = in_index_order.data();
+        double* out = data_.data();
+        for (std::size_t k = 0; k < odd_start_; ++k) out[k] = in[2 * k];
+        for (std::size_t k = 0; k < size_ / 2; ++k) out[odd_start_ + k] = in[2 * k + 1];
     }
     void assign(std::size_t n, double value) {
         size_ = n;
@@ -55,6 +59,9 @@ public:
     std::vector<double>::const_iterator end() const { return data_.end(); }
 
     bool operator==(const ParityArray& o) const { return size_ == o.size_ && data_ == o.data_; }
+
+    // Where index j of an array of n values is stored (the offset from even()).
+    static std::size_t slot_of(std::size_t j, std::size_t n) { return (j & 1u) ? (n + 1) / 2 + (j >> 1) : (j >> 1); }
 
 private:
     std::size_t slot(std::size_t j) const { return (j & 1u) ? odd_start_ + (j >> 1) : (j >> 1); }
