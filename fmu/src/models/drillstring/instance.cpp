@@ -372,11 +372,13 @@ void Instance::do_step(double t, double h) {
         throw FmuError("a step of " + g17(h) + " s from " + g17(now) + " passes the stop time " + g17(stop_time_));
     // The inputs of this communication step are held over every internal step that ends in it, and the
     // look-ahead (next step) is computed with them too.
-    if (!same_inputs(sim_->inputs(), inputs_)) {
+    // (Compared only when something may have set them: a master stepping with fixed inputs skips it.)
+    if (inputs_may_differ_ && !same_inputs(sim_->inputs(), inputs_)) {
         sim_->set_inputs(inputs_);
         ahead_valid_ = false;
         hi_out().valid = false;  // step n's outputs keep lo_inputs_
     }
+    inputs_may_differ_ = false;
     // Internal steps ending at or before the new communication point.
     double r = remainder_ + h;
     const double q = std::floor(r / dt + 1e-9);
@@ -413,6 +415,7 @@ void Instance::reset() {
     params_ = Parameters{};
     case_file_.clear();
     inputs_ = Inputs{};
+    inputs_may_differ_ = true;
     start_time_ = 0.0;
     stop_defined_ = false;
     stop_time_ = 0.0;
@@ -623,6 +626,7 @@ void Instance::set_float(std::uint32_t vr, double x) {
     switch (v.causality) {
         case Causality::Input:
             check_input_settable(v.name);
+            inputs_may_differ_ = true;
             set_input(inputs_, v, x);  // finite and in range, or ParameterError naming it
             return;
         case Causality::Parameter:
@@ -649,6 +653,7 @@ void Instance::set_integer(std::uint32_t vr, std::int64_t x) {
     }
     if (v.causality == Causality::Input) {
         check_input_settable(v.name);
+        inputs_may_differ_ = true;
         set_input(inputs_, v, static_cast<double>(x));
         return;
     }
@@ -712,6 +717,7 @@ void Instance::set_state(const Snapshot& s) {
     params_ = s.params;
     case_file_ = s.case_file;
     inputs_ = s.inputs;
+    inputs_may_differ_ = true;
     start_time_ = s.start_time;
     stop_defined_ = s.stop_defined;
     stop_time_ = s.stop_time;

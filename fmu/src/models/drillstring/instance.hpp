@@ -108,6 +108,7 @@ private:
     Parameters params_;      // as set through the FMI variables
     std::string case_file_;  // case.file
     Inputs inputs_;          // as set; applied at the next doStep
+    bool inputs_may_differ_ = true;  // inputs_ set (or the state restored) since the last doStep
 
     std::unique_ptr<Simulator> sim_;  // from exitInitializationMode on
     double remainder_ = 0.0;          // communication time = sim_->time() + remainder_
