@@ -40,7 +40,7 @@ void check_counts(std::size_t nvr, std::size_t n_values) {
 // The common part of every get and set: the trace, the counts, an empty call, the arrays.
 bool begin_values(const Call& c, Instance& i, const ValueRef vr[], std::size_t nvr, const void* values,
                   std::size_t n_values) {
-    trace(i, "%s(%s=%zu)", c.function, c.spelling.value_reference_count, nvr);
+    DS_TRACE(i, "%s(%s=%zu)", c.function, c.spelling.value_reference_count, nvr);
     check_counts(nvr, n_values);
     if (nvr == 0) return false;
     require(vr, c.spelling.value_references);
@@ -109,14 +109,14 @@ void free_instance(void* instance) noexcept {
 Status set_debug_logging(const Call& c, bool logging_on, std::size_t n, const char* const categories[]) noexcept {
     return call(c, [&](Instance& i) {
         const Status s = i.set_debug_logging(logging_on, n, categories);
-        trace(i, "%s(loggingOn=%d, nCategories=%zu)", c.function, static_cast<int>(logging_on), n);
+        DS_TRACE(i, "%s(loggingOn=%d, nCategories=%zu)", c.function, static_cast<int>(logging_on), n);
         return s;
     });
 }
 
 namespace {
 void apply_experiment(const Call& c, Instance& i, const Experiment& e) {
-    trace(i, "%s(toleranceDefined=%d, tolerance=%.17g, startTime=%.17g, stopTimeDefined=%d, stopTime=%.17g)",
+    DS_TRACE(i, "%s(toleranceDefined=%d, tolerance=%.17g, startTime=%.17g, stopTimeDefined=%d, stopTime=%.17g)",
           c.function, static_cast<int>(e.tolerance_defined), e.tolerance, e.start_time,
           static_cast<int>(e.stop_time_defined), e.stop_time);
     // The solver is exact on its grid: there is no tolerance to use.
@@ -133,7 +133,7 @@ Status setup_experiment(const Call& c, const Experiment& e) noexcept {
 
 Status enter_initialization_mode(const Call& c) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s()", c.function);
+        DS_TRACE(i, "%s()", c.function);
         i.enter_initialization();
         return Status::OK;
     });
@@ -149,7 +149,7 @@ Status enter_initialization_mode(const Call& c, const Experiment& e) noexcept {
 
 Status exit_initialization_mode(const Call& c) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s()", c.function);
+        DS_TRACE(i, "%s()", c.function);
         i.exit_initialization();
         return Status::OK;
     });
@@ -157,7 +157,7 @@ Status exit_initialization_mode(const Call& c) noexcept {
 
 Status terminate(const Call& c) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s()", c.function);
+        DS_TRACE(i, "%s()", c.function);
         i.terminate();
         i.log(kLogEvents, Status::OK, "terminated");
         return Status::OK;
@@ -166,7 +166,7 @@ Status terminate(const Call& c) noexcept {
 
 Status reset(const Call& c) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s()", c.function);
+        DS_TRACE(i, "%s()", c.function);
         i.reset();
         i.log(kLogEvents, Status::OK, "reset");
         return Status::OK;
@@ -223,7 +223,7 @@ Status set_float64(const Call& c, const ValueRef vr[], std::size_t nvr, const do
                    std::size_t n_values) noexcept {
     return call(c, [&](Instance& i) {
         // The first value too: the trace of a set says what was set.
-        trace(i, "%s(%s=%zu%s%s%s%.17g)", c.function, c.spelling.value_reference_count, nvr, nvr ? ", " : "",
+        DS_TRACE(i, "%s(%s=%zu%s%s%s%.17g)", c.function, c.spelling.value_reference_count, nvr, nvr ? ", " : "",
               nvr ? c.spelling.values : "", nvr ? "[0]=" : "", nvr && values ? values[0] : 0.0);
         check_counts(nvr, n_values);
         if (nvr == 0) return Status::OK;
@@ -259,7 +259,7 @@ Status no_variable_of_type(const Call& c, const ValueRef vr[], std::size_t nvr, 
 // --- FMU state
 Status get_fmu_state(const Call& c, void** state) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s()", c.function);
+        DS_TRACE(i, "%s()", c.function);
         require(state, c.spelling.fmu_state);
         store_state(state, i.get_state());
         return Status::OK;
@@ -268,7 +268,7 @@ Status get_fmu_state(const Call& c, void** state) noexcept {
 
 Status set_fmu_state(const Call& c, const void* state) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s()", c.function);
+        DS_TRACE(i, "%s()", c.function);
         require(state, c.spelling.fmu_state);
         i.set_state(snapshot(state));
         return Status::OK;
@@ -277,7 +277,7 @@ Status set_fmu_state(const Call& c, const void* state) noexcept {
 
 Status free_fmu_state(const Call& c, void** state) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s()", c.function);
+        DS_TRACE(i, "%s()", c.function);
         if (!state || !*state) return Status::OK;  // ignored, as the standard says
         Instance::free_state(static_cast<Snapshot*>(*state));
         *state = nullptr;
@@ -287,7 +287,7 @@ Status free_fmu_state(const Call& c, void** state) noexcept {
 
 Status serialized_fmu_state_size(const Call& c, const void* state, std::size_t* size) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s()", c.function);
+        DS_TRACE(i, "%s()", c.function);
         require(state, c.spelling.fmu_state);
         require(size, "size");
         *size = i.serialize(snapshot(state)).size();
@@ -297,7 +297,7 @@ Status serialized_fmu_state_size(const Call& c, const void* state, std::size_t* 
 
 Status serialize_fmu_state(const Call& c, const void* state, void* bytes, std::size_t size) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s(size=%zu)", c.function, size);
+        DS_TRACE(i, "%s(size=%zu)", c.function, size);
         require(state, c.spelling.fmu_state);
         require(bytes, "serializedState");
         const auto out = i.serialize(snapshot(state));
@@ -311,7 +311,7 @@ Status serialize_fmu_state(const Call& c, const void* state, void* bytes, std::s
 
 Status deserialize_fmu_state(const Call& c, const void* bytes, std::size_t size, void** state) noexcept {
     return call(c, [&](Instance& i) {
-        trace(i, "%s(size=%zu)", c.function, size);
+        DS_TRACE(i, "%s(size=%zu)", c.function, size);
         require(bytes, "serializedState");
         require(state, c.spelling.fmu_state);
         store_state(state, i.deserialize(static_cast<const std::uint8_t*>(bytes), size));
@@ -322,7 +322,7 @@ Status deserialize_fmu_state(const Call& c, const void* bytes, std::size_t size,
 // --- Co-Simulation
 Status do_step(const Call& c, double t, double h, bool no_set_fmu_state_prior, const StepOutcome* outcome) noexcept {
     const Status s = call(c, [&](Instance& i) {
-        trace(i, "%s(currentCommunicationPoint=%.17g, communicationStepSize=%.17g, "
+        DS_TRACE(i, "%s(currentCommunicationPoint=%.17g, communicationStepSize=%.17g, "
                  "noSetFMUStatePriorToCurrentPoint=%d)",
               c.function, t, h, static_cast<int>(no_set_fmu_state_prior));
         if (outcome) {
@@ -352,7 +352,7 @@ namespace {
 // The common part of FMI 2's get*Status: the trace and the out-argument; Discard with `why` if the call
 // does not ask for what the FMU can answer; Error if `kind` is none of fmi2StatusKind's four values.
 bool begin_status(const Call& c, Instance& i, int kind, const void* value, bool asks_for_it, const char* why) {
-    trace(i, "%s(s=%d)", c.function, kind);
+    DS_TRACE(i, "%s(s=%d)", c.function, kind);
     constexpr int kStatusKinds = 4;  // fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated
     if (kind < 0 || kind >= kStatusKinds)
         throw FmuError("s = " + std::to_string(kind) +

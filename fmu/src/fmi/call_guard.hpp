@@ -15,13 +15,14 @@
 
 namespace drillstring::fmu {
 
-// Logs a call with its arguments under logCalls (formatted only when that category is on).
+// Logs a call with its arguments under logCalls. Called through DS_TRACE, which tests the category
+// first: a variadic function is never inlined, so the hot calls (doStep, get) would otherwise pay for the
+// call and the spilling of their arguments with the logging off.
 template <class Inst>
 #if defined(__GNUC__)
-__attribute__((format(printf, 2, 3)))
+__attribute__((format(printf, 2, 3), noinline, cold))
 #endif
-inline void trace(const Inst& inst, const char* fmt, ...) {
-    if (!inst.logging(kLogCalls)) return;
+void trace(const Inst& inst, const char* fmt, ...) {
     char buf[512];
     va_list ap;
     va_start(ap, fmt);
@@ -29,6 +30,13 @@ inline void trace(const Inst& inst, const char* fmt, ...) {
     va_end(ap);
     inst.log(kLogCalls, Status::OK, buf);
 }
+
+// trace(inst, fmt, ...) when logCalls is on; the arguments are not evaluated otherwise.
+#define DS_TRACE(inst, ...)                                                   \
+    do {                                                                      \
+        if ((inst).logging(::drillstring::fmu::kLogCalls))                    \
+            ::drillstring::fmu::trace((inst), __VA_ARGS__);                   \
+    } while (0)
 
 // The one check of the state machine: whether `function` may be called in the instance's mode (`allowed`:
 // its row of kCallModes). If not, logs "<function>: not allowed in <mode>" under logStatusError and puts
