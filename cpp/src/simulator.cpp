@@ -598,7 +598,7 @@ void Simulator::copy_state_from(const Simulator& other) {
     if (other.grid_.segments != grid_.segments || other.agrid_.segments != agrid_.segments ||
         other.axial() != axial() || other.has_well() != has_well() || other.grid_.dt != grid_.dt)
         throw StateError("copy_state_from: the other simulator has a different grid");
-    state_ = other.state_;  // its wave arrays are empty: the waves live in the lattice
+    assign_state(state_, other.state_);  // its wave arrays are empty: the waves live in the lattice
     waves_ = other.waves_;
     speed_ = other.speed_;
     awaves_ = other.awaves_;

@@ -29,6 +29,50 @@ bool State::operator==(const State& o) const {
            axial == o.axial;
 }
 
+namespace {
+// An empty-to-empty assignment of a vector or deque is still a call and a few branches each.
+template <class C>
+void assign_held(C& dst, const C& src) {
+    if (!src.empty() || !dst.empty()) dst = src;
+}
+}  // namespace
+
+void assign_state(State& d, const State& s) {
+    d.step = s.step;
+    d.start_time = s.start_time;
+    assign_held(d.down, s.down);
+    assign_held(d.up, s.up);
+    assign_held(d.speed, s.speed);
+    d.top_wave_torque = s.top_wave_torque;
+    d.bit_wave_torque = s.bit_wave_torque;
+    d.top_torque = s.top_torque;
+    d.bit_torque = s.bit_torque;
+    d.top_angle = s.top_angle;
+    d.bit_angle = s.bit_angle;
+    d.top_side_friction = s.top_side_friction;
+    d.bit_side_friction = s.bit_side_friction;
+    d.top_pending_motor_torque = s.top_pending_motor_torque;
+    d.inputs = s.inputs;
+    AxialState& a = d.axial;
+    const AxialState& b = s.axial;
+    assign_held(a.down, b.down);
+    assign_held(a.up, b.up);
+    assign_held(a.speed, b.speed);
+    assign_held(a.reaction, b.reaction);
+    a.bit_position = b.bit_position;
+    a.top_position = b.top_position;
+    a.hook_load = b.hook_load;
+    a.bit_weight = b.bit_weight;
+    a.depth_of_cut = b.depth_of_cut;
+    a.cutting_delay = b.cutting_delay;
+    a.contact_force = b.contact_force;
+    a.bit_torque_capacity = b.bit_torque_capacity;
+    a.side_friction = b.side_friction;
+    assign_held(a.history_angle, b.history_angle);
+    assign_held(a.history_position, b.history_position);
+    a.history_first_step = b.history_first_step;
+}
+
 std::vector<std::uint8_t> serialize(const State& s, std::uint64_t grid_key) {
     Writer w;
     w.out.insert(w.out.end(), kMagic, kMagic + 8);

@@ -32,6 +32,11 @@ struct State {
     bool operator==(const State& o) const;
 };
 
+// dst = src, every field (those operator== compares), but a container only when either side holds
+// something: a simulator's own state keeps its waves in the lattice, so most of its containers are empty,
+// and the look-ahead copies the state at every communication point.
+void assign_state(State& dst, const State& src);
+
 inline constexpr std::uint32_t kStateFormatVersion = 4;
 
 // `grid_key` identifies the grid the state belongs to (node count and time step); restoring into a
