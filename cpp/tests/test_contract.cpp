@@ -89,6 +89,42 @@ TEST(serialised_state_restores_bit_for_bit) {
     CHECK_THROWS_NAMING(b.deserialize_state(cut.data(), cut.size()), StateError, "truncated");
 }
 
+TEST(assign_state_copies_every_field) {
+    // assign_state (the look-ahead's copy) skips only empty-to-empty container assignments: into a default
+    // state and into one whose containers hold other values, it gives a state equal to the source, whose
+    // every field differs from the default.
+    State s;
+    s.step = 7;
+    s.start_time = 0.5;
+    s.down = {1.0, 2.0};
+    s.up = {3.0};
+    s.speed = {4.0, 5.0, 6.0};
+    double x = 10.0;
+    for (double* f : {&s.top_wave_torque, &s.bit_wave_torque, &s.top_torque, &s.bit_torque, &s.top_angle,
+                      &s.bit_angle, &s.top_side_friction, &s.bit_side_friction, &s.top_pending_motor_torque,
+                      &s.inputs.motor_torque, &s.inputs.speed_command, &s.inputs.weight_on_bit,
+                      &s.inputs.hoist_velocity, &s.inputs.hook_force, &s.axial.bit_position, &s.axial.top_position,
+                      &s.axial.hook_load, &s.axial.bit_weight, &s.axial.depth_of_cut, &s.axial.cutting_delay,
+                      &s.axial.contact_force, &s.axial.bit_torque_capacity, &s.axial.side_friction})
+        *f = x++;
+    s.axial.down = {1.5};
+    s.axial.up = {2.5};
+    s.axial.speed = {3.5};
+    s.axial.reaction = {4.5};
+    s.axial.history_angle = {0.1, 0.2};
+    s.axial.history_position = {0.3, 0.4};
+    s.axial.history_first_step = 3;
+    State fresh;
+    assign_state(fresh, s);
+    CHECK(fresh == s);
+    State held = s;
+    held.speed = {9.0};
+    held.axial.history_angle = {9.0};
+    State empty;
+    assign_state(held, empty);
+    CHECK(held == empty);
+}
+
 TEST(time_is_start_plus_steps_times_dt) {
     Simulator sim(Parameters{}, 12.5);
     sim.step(1000001);

@@ -555,11 +555,14 @@ void Instance::get_floats(const std::uint32_t* vr, std::size_t n, double* values
     // between them (output_value's operations).
     unsigned sums = 0;
     bool outputs_only = true;
-    for (std::size_t k = 0; k < n; ++k) {
-        if (vr[k] < count && slots[vr[k]].output)
-            sums |= slots[vr[k]].sum;
-        else
+    for (std::size_t k = 0; k < n; ++k) {  // branch-free but for an unknown reference (a slot not an output: sum 0)
+        const std::uint32_t r = vr[k];
+        if (r >= count) {
             outputs_only = false;
+            continue;
+        }
+        sums |= slots[r].sum;
+        outputs_only &= slots[r].output;
     }
     const Outputs& a = lo(sums);
     const bool between = fraction_ >= 1e-9;
@@ -569,8 +572,18 @@ void Instance::get_floats(const std::uint32_t* vr, std::size_t n, double* values
         const double x = field_at(a, slot.offset);
         return between ? x + f * (field_at(b, slot.offset) - x) : x;
     };
-    if (outputs_only) {  // the usual get: no call in the loop, so its values stay in registers
-        for (std::size_t k = 0; k < n; ++k) values[k] = value(slots[vr[k]]);
+    if (outputs_only) {  // the usual get: one loop per case, with no call or branch in it
+        const Outputs* pa = &a;
+        const Outputs* pb = &b;
+        if (between) {
+            for (std::size_t k = 0; k < n; ++k) {
+                const std::size_t at = slots[vr[k]].offset;
+                const double x = field_at(*pa, at);
+                values[k] = x + f * (field_at(*pb, at) - x);
+            }
+        } else {
+            for (std::size_t k = 0; k < n; ++k) values[k] = field_at(*pa, slots[vr[k]].offset);
+        }
         return;
     }
     for (std::size_t k = 0; k < n; ++k) {
