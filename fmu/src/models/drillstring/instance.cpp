@@ -372,11 +372,13 @@ void Instance::do_step(double t, double h) {
         throw FmuError("a step of " + g17(h) + " s from " + g17(now) + " passes the stop time " + g17(stop_time_));
     // The inputs of this communication step are held over every internal step that ends in it, and the
     // look-ahead (next step) is computed with them too.
-    if (!same_inputs(sim_->inputs(), inputs_)) {
+    // (Compared only when something may have set them: a master stepping with fixed inputs skips it.)
+    if (inputs_may_differ_ && !same_inputs(sim_->inputs(), inputs_)) {
         sim_->set_inputs(inputs_);
         ahead_valid_ = false;
         hi_out().valid = false;  // step n's outputs keep lo_inputs_
     }
+    inputs_may_differ_ = false;
     // Internal steps ending at or before the new communication point.
     double r = remainder_ + h;
     const double q = std::floor(r / dt + 1e-9);
@@ -413,6 +415,7 @@ void Instance::reset() {
     params_ = Parameters{};
     case_file_.clear();
     inputs_ = Inputs{};
+    inputs_may_differ_ = true;
     start_time_ = 0.0;
     stop_defined_ = false;
     stop_time_ = 0.0;
@@ -552,11 +555,14 @@ void Instance::get_floats(const std::uint32_t* vr, std::size_t n, double* values
     // between them (output_value's operations).
     unsigned sums = 0;
     bool outputs_only = true;
-    for (std::size_t k = 0; k < n; ++k) {
-        if (vr[k] < count && slots[vr[k]].output)
-            sums |= slots[vr[k]].sum;
-        else
+    for (std::size_t k = 0; k < n; ++k) {  // branch-free but for an unknown reference (a slot not an output: sum 0)
+        const std::uint32_t r = vr[k];
+        if (r >= count) {
             outputs_only = false;
+            continue;
+        }
+        sums |= slots[r].sum;
+        outputs_only &= slots[r].output;
     }
     const Outputs& a = lo(sums);
     const bool between = fraction_ >= 1e-9;
@@ -566,8 +572,18 @@ void Instance::get_floats(const std::uint32_t* vr, std::size_t n, double* values
         const double x = field_at(a, slot.offset);
         return between ? x + f * (field_at(b, slot.offset) - x) : x;
     };
-    if (outputs_only) {  // the usual get: no call in the loop, so its values stay in registers
-        for (std::size_t k = 0; k < n; ++k) values[k] = value(slots[vr[k]]);
+    if (outputs_only) {  // the usual get: one loop per case, with no call or branch in it
+        const Outputs* pa = &a;
+        const Outputs* pb = &b;
+        if (between) {
+            for (std::size_t k = 0; k < n; ++k) {
+                const std::size_t at = slots[vr[k]].offset;
+                const double x = field_at(*pa, at);
+                values[k] = x + f * (field_at(*pb, at) - x);
+            }
+        } else {
+            for (std::size_t k = 0; k < n; ++k) values[k] = field_at(*pa, slots[vr[k]].offset);
+        }
         return;
     }
     for (std::size_t k = 0; k < n; ++k) {
@@ -623,6 +639,7 @@ void Instance::set_float(std::uint32_t vr, double x) {
     switch (v.causality) {
         case Causality::Input:
             check_input_settable(v.name);
+            inputs_may_differ_ = true;
             set_input(inputs_, v, x);  // finite and in range, or ParameterError naming it
             return;
         case Causality::Parameter:
@@ -649,6 +666,7 @@ void Instance::set_integer(std::uint32_t vr, std::int64_t x) {
     }
     if (v.causality == Causality::Input) {
         check_input_settable(v.name);
+        inputs_may_differ_ = true;
         set_input(inputs_, v, static_cast<double>(x));
         return;
     }
@@ -712,6 +730,7 @@ void Instance::set_state(const Snapshot& s) {
     params_ = s.params;
     case_file_ = s.case_file;
     inputs_ = s.inputs;
+    inputs_may_differ_ = true;
     start_time_ = s.start_time;
     stop_defined_ = s.stop_defined;
     stop_time_ = s.stop_time;
