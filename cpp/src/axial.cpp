@@ -189,19 +189,7 @@ namespace {
 // index i of the other arrays (all contiguous on the parity storage).
 //
 // The Coulomb speed is coulomb_node_speed(R, C_s, C_d, coulomb_constants(C_s, C_d, M, 0), v_prev) written out,
-// the same operations: every candidate is computed and the choices are bit-mask selects. A `?:` would let the
-// compiler move the arithmetic of one arm under a branch (it may not execute a trapping operation that the
-// source executes conditionally), and the loop would not vectorise.
-inline double pick(bool take, double if_true, double if_false) {
-    std::uint64_t t, f;
-    std::memcpy(&t, &if_true, sizeof t);
-    std::memcpy(&f, &if_false, sizeof f);
-    const std::uint64_t mask = 0 - static_cast<std::uint64_t>(take);
-    t = (t & mask) | (f & ~mask);
-    double out;
-    std::memcpy(&out, &t, sizeof out);
-    return out;
-}
+// the same operations: every candidate is computed and the choices are bit-mask selects (pick, clones.hpp).
 
 template <bool kAnyFree>
 static inline __attribute__((always_inline)) void axial_nodes_body(

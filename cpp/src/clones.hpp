@@ -6,6 +6,9 @@
 // some paths only), and square roots and divisions are correctly rounded on all of them. The environment
 // variable DRILLSTRING_ISA (portable, avx2, avx512) selects a lower path, to check exactly that.
 #pragma once
+#include <cstdint>
+#include <cstring>
+
 #include "drillstring/cpu_features.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(DRILLSTRING_NO_DISPATCH)
@@ -34,6 +37,20 @@
 #endif
 
 namespace drillstring {
+
+// if_true or if_false by a bit mask, both arms computed: the select of a branch-free kernel. A `?:` would let the
+// compiler move the arithmetic of one arm under a branch (it may not execute a trapping operation that the source
+// executes conditionally), and the loop would not vectorise.
+inline double pick(bool take, double if_true, double if_false) {
+    std::uint64_t t, f;
+    std::memcpy(&t, &if_true, sizeof t);
+    std::memcpy(&f, &if_false, sizeof f);
+    const std::uint64_t mask = 0 - static_cast<std::uint64_t>(take);
+    t = (t & mask) | (f & ~mask);
+    double out;
+    std::memcpy(&out, &t, sizeof out);
+    return out;
+}
 
 template <class F>
 F pick_for_isa(F avx512, F avx2, F portable) {

@@ -42,21 +42,9 @@ CoupledNodeLaw node_law(const std::vector<double>& M, const std::vector<double>&
     return law;
 }
 
-// Bit-mask select: both arms computed, so the loops stay branch-free and vectorise (see axial.cpp).
-inline double pick(bool take, double if_true, double if_false) {
-    std::uint64_t t, f;
-    std::memcpy(&t, &if_true, sizeof t);
-    std::memcpy(&f, &if_false, sizeof f);
-    const std::uint64_t mask = 0 - static_cast<std::uint64_t>(take);
-    t = (t & mask) | (f & ~mask);
-    double out;
-    std::memcpy(&out, &t, sizeof out);
-    return out;
-}
-
 // Newton steps of a batch pass: from the predicted speed (below) one step leaves round-off at most nodes of a
 // well-resolved string (the problems are well conditioned, the friction's slope far below M); where it does not,
-// a second pass takes another.
+// further passes take more (update_coupled_nodes).
 constexpr int kBatchNewtonSteps = 1;
 constexpr int kBatchPasses = 4;  // at most, before the scalar finish
 constexpr double kConverged = 1e-9;  // as solve_smooth_parts: exact to round-off past this step
