@@ -148,8 +148,8 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
 // closed form (coulomb_node_speed with coulomb_constants written out, the same operations, branch-free).
 template <bool kAxial>
 static inline __attribute__((always_inline)) void resting_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
-    (void)x_up, (void)x_down, (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint, (void)y_out,
-        (void)flag;  // the moving law's
+    (void)x_up, (void)x_down, (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint,
+        (void)y_out;  // the moving law's
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
         const double R = kAxial ? alpha - beta + weight[i] : alpha - beta;
@@ -167,6 +167,7 @@ static inline __attribute__((always_inline)) void resting_nodes_body(std::size_t
         a[i] = alpha - two_za[i] * v;
         b[i] = beta + two_zb[i] * v;
         if (kAxial) q[i] = R - mass * v;
+        flag[i] = 0.0;  // done: no scalar finish
     }
 }
 #define DS_BATCH_PARAMS (std::size_t m, const BatchStreams& s)
@@ -547,7 +548,6 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
             const BatchStreams run = shifted(st, i);
             if (rest) {
                 (g.axial ? axial_resting : torsion_resting)(e - i, run);
-                for (std::size_t h = i; h < e; ++h) flag[h] = 0.0;
             } else {
                 // One Newton step for every node; further vectorised ones while more than a sixteenth of the run
                 // needs them (a scalar finish costs about as much as a vector step for sixteen nodes).
