@@ -58,7 +58,7 @@ struct BatchStreams {
     const double *x_up, *x_down;  // the speeds of nodes j − 1 and j + 1 (the other parity)
     const double *weight;   // axial: W_j, else nullptr
     const double *w, *share, *M, *inv_m, *cs, *cd, *k, *transition, *vc2, *drop, *two_za, *two_zb, *joint;
-    double *y, *flag;
+    double *y, *flag, *root;
 };
 
 #define DS_BATCH_POINTERS                                                                                       \
@@ -69,10 +69,10 @@ struct BatchStreams {
         const double *__restrict cd, const double *__restrict kk, const double *__restrict transition,          \
         const double *__restrict vc2, const double *__restrict drop, const double *__restrict two_za,           \
         const double *__restrict two_zb, const double *__restrict joint, double *__restrict y_out,              \
-        double *__restrict flag
+        double *__restrict flag, double *__restrict root
 #define DS_BATCH_FIELDS                                                                                          \
     s.a, s.b, s.x, s.q, s.x_up, s.x_down, s.weight, s.w, s.share, s.M, s.inv_m, s.cs, s.cd, s.k, s.transition, s.vc2, s.drop,      \
-        s.two_za, s.two_zb, s.joint, s.y, s.flag
+        s.two_za, s.two_zb, s.joint, s.y, s.flag, s.root
 
 // The other component moving (w > 0): the smooth branch by Newton steps on g = M·y + f(s)·k·y/s − |R|, each as
 // (g·s³)/(g'·s³), one square root and one division. Where the node is done it writes x[i], a[i], b[i] (and
@@ -84,7 +84,27 @@ struct BatchStreams {
 template <bool kAxial, bool kAgain>
 static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
     (void)share, (void)transition, (void)q;  // the resting law's
+    static_assert(kBatchNewtonSteps == 1, "the two loops below take one step");
     constexpr double inf = std::numeric_limits<double>::infinity();
+    // Two loops: the start and its contact speed's square root first, then the step. In one loop the chain
+    // sqrt → division → tests is longer than the out-of-order window can hide across iterations; split, each
+    // loop's iterations overlap (the same operations: the second loop recomputes s² from the same numbers).
+    for (std::size_t i = 0; i < m; ++i) {
+        const double R = kAxial ? a[i] - b[i] + weight[i] : a[i] - b[i];
+        const double r = std::abs(R), mass = M[i], k = kk[i], w = w_other[i];
+        // Predicted with the friction of the node's last update: R − Q_prev over M, Q_prev recovered from the slots
+        // and the neighbours' speeds (what they sent since: wave.hpp), so off only by the change of the friction
+        // over the step, a small share of M·Δx (the friction's slope is far below M). Else from the lower bound
+        // (|R| − C_s)/M.
+        const double predicted =
+            (two_za[i] * x_up[i] + two_zb[i] * x_down[i] + (mass - two_za[i] - two_zb[i]) * x[i]) * inv_m[i];
+        const double y = kAgain ? y_out[i]
+                                : pick(predicted * R > 0.0 && std::abs(predicted) < r * inv_m[i], std::abs(predicted),
+                                       std::max(0.0, (r - cs[i]) * inv_m[i]));
+        const double ky = k * y;
+        root[i] = std::sqrt(ky * ky + w * w);
+        if (!kAgain) y_out[i] = y;
+    }
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
         const double R = kAxial ? alpha - beta + weight[i] : alpha - beta;
@@ -92,43 +112,32 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
         const double d_band = drop[i], v2 = vc2[i], xp = x[i];
         const double free_speed = r * inv_m[i];  // also the bracket's top: the friction only brakes
         double lo = 0.0, hi = free_speed;
-        // Predicted with the friction of the node's last update: R − Q_prev over M, Q_prev recovered from the slots
-        // and the neighbours' speeds (what they sent since: wave.hpp), so off only by the change of the friction
-        // over the step, a small share of M·Δx (the friction's slope is far below M). Else from the lower bound
-        // (|R| − C_s)/M.
-        const double predicted =
-            (two_za[i] * x_up[i] + two_zb[i] * x_down[i] + (mass - two_za[i] - two_zb[i]) * xp) * inv_m[i];
-        double y = kAgain ? y_out[i]
-                          : pick(predicted * R > 0.0 && std::abs(predicted) < hi, std::abs(predicted),
-                                 std::max(0.0, (r - c_s) * inv_m[i]));
-        double step = inf, left = inf;
-        for (int it = 0; it < kBatchNewtonSteps; ++it) {
-            const double ky = k * y;
-            const double s2 = ky * ky + w2;
-            const double sq = std::sqrt(s2), s3 = sq * s2;
-            const bool band = s2 < v2;
-            const double c = pick(band, c_s, c_d), d = pick(band, d_band, 0.0);
-            const double F = mass * y - d * ky - r;
-            const double num = F * s3 + c * ky * s2;       // g·s³
-            const double den = (mass - d * k) * s3 + c * k * w2;  // g'·s³
-            const bool above = num > 0.0;  // past the root
-            hi = pick(above, y, hi);
-            lo = pick(above, lo, y);
-            const double newton = y - num / den;
-            const bool inside = den > 0.0 && newton >= lo && newton <= hi;
-            const double next = pick(inside, newton, 0.5 * (lo + hi));
-            step = pick(inside, std::abs(next - y), inf);
-            // (the error the step leaves − kRoundOff·y)·2g'·s⁵: ≤ 0 when done. g'' is proportional to k·y, taken at
-            // the larger end of the step; its other factors hold for a step short against s/k that does not cross
-            // the band's edge (a kink of g).
-            const double k_next = k * next;
-            const bool smooth = k * step <= kShortStep * sq && (k_next * k_next + w2 < v2) == band;
-            left = pick(smooth,
-                        3.0 * c * k * k * k * std::max(ky, k_next) * w2 * step * step -
-                            2.0 * kRoundOff * den * s2 * next,
-                        inf);
-            y = next;
-        }
+        double y = y_out[i];
+        const double ky = k * y;
+        const double s2 = ky * ky + w2;
+        const double sq = root[i], s3 = sq * s2;
+        const bool band = s2 < v2;
+        const double c = pick(band, c_s, c_d), d = pick(band, d_band, 0.0);
+        const double F = mass * y - d * ky - r;
+        const double num = F * s3 + c * ky * s2;              // g·s³
+        const double den = (mass - d * k) * s3 + c * k * w2;  // g'·s³
+        const bool above = num > 0.0;  // past the root
+        hi = pick(above, y, hi);
+        lo = pick(above, lo, y);
+        const double newton = y - num / den;
+        const bool inside = den > 0.0 && newton >= lo && newton <= hi;
+        const double next = pick(inside, newton, 0.5 * (lo + hi));
+        const double step = pick(inside, std::abs(next - y), inf);
+        // (the error the step leaves − kRoundOff·y)·2g'·s⁵: ≤ 0 when done. g'' is proportional to k·y, taken at
+        // the larger end of the step; its other factors hold for a step short against s/k that does not cross
+        // the band's edge (a kink of g).
+        const double k_next = k * next;
+        const bool smooth = k * step <= kShortStep * sq && (k_next * k_next + w2 < v2) == band;
+        const double left = pick(smooth,
+                                 3.0 * c * k * k * k * std::max(ky, k_next) * w2 * step * step -
+                                     2.0 * kRoundOff * den * s2 * next,
+                                 inf);
+        y = next;
         // Without friction (C_s = 0) the node is free; R = 0 leaves it at rest.
         const bool solved = step <= kConverged * y || left <= 0.0;
         const bool pending = !kAgain || flag[i] != 0.0;
@@ -148,8 +157,8 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
 // closed form (coulomb_node_speed with coulomb_constants written out, the same operations, branch-free).
 template <bool kAxial>
 static inline __attribute__((always_inline)) void resting_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
-    (void)x_up, (void)x_down, (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint,
-        (void)y_out;  // the moving law's
+    (void)x_up, (void)x_down, (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint, (void)y_out,
+        (void)root;  // the moving law's
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
         const double R = kAxial ? alpha - beta + weight[i] : alpha - beta;
@@ -195,7 +204,7 @@ BatchStreams shifted(const BatchStreams& s, std::size_t i) {
     return {at(s.a),  at(s.b),      at(s.x),          at(s.q),      at(s.x_up),   at(s.x_down), at(s.weight), at(s.w),
             at(s.share), at(s.M),   at(s.inv_m),      at(s.cs),     at(s.cd),     at(s.k),
             at(s.transition), at(s.vc2), at(s.drop),  at(s.two_za), at(s.two_zb), at(s.joint),
-            at(s.y),  at(s.flag)};
+            at(s.y),  at(s.flag),   at(s.root)};
 }
 
 DS_KERNEL void sample_speeds_kernel(std::size_t m, const std::size_t* __restrict lower,
@@ -530,7 +539,8 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
                           at(l.two_z_below),
                           at(l.joint),
                           g.scratch->y.data(),
-                          g.scratch->flag.data()};
+                          g.scratch->flag.data(),
+                          g.scratch->root.data()};
     double* x = st.x;
     double* q = st.q;
     const double* weight = st.weight;

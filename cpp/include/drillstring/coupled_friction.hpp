@@ -136,8 +136,9 @@ double solve_joint(const CoupledNodeLaw& law, const JointContact& jc, bool axial
 // Working arrays of the batch solve (one per grid, sized to half its nodes; rewritten every step, not state).
 struct CoupledScratch {
     std::vector<double> y, flag;  // the batch's |x| per node of the step, and 1 where the scalar solve finishes
+    std::vector<double> root;     // the contact speed at the start of the batch's step
     void resize(std::size_t nodes) {
-        for (auto* v : {&y, &flag}) v->assign(nodes / 2 + 1, 0.0);
+        for (auto* v : {&y, &flag, &root}) v->assign(nodes / 2 + 1, 0.0);
     }
 };
 
