@@ -219,6 +219,27 @@ DS_DISPATCHED(sample_speeds, (std::size_t m, const std::size_t* lower, const std
                               const double* weight, const double* source, double* out),
               (m, lower, upper, weight, source, out))
 
+// capacity_share, branch-free: the same number.
+DS_KERNEL double share_of(double reaction, double c_s) {
+    const bool held = c_s > 0.0;
+    const double q = reaction / pick(held, c_s, 1.0);
+    return pick(held, std::min(std::max(q, -1.0), 1.0), 0.0);
+}
+
+DS_KERNEL void sample_shares_kernel(std::size_t m, const std::size_t* __restrict lower,
+                                    const std::size_t* __restrict upper, const double* __restrict weight,
+                                    const double* __restrict reaction, const double* __restrict c_s,
+                                    double* __restrict share) {
+    for (std::size_t i = 0; i < m; ++i) {
+        const double below = share_of(reaction[lower[i]], c_s[lower[i]]);
+        const double above = share_of(reaction[upper[i]], c_s[upper[i]]);
+        share[i] = pick(weight[i] == 0.0, below, (1.0 - weight[i]) * below + weight[i] * above);
+    }
+}
+DS_DISPATCHED(sample_shares, (std::size_t m, const std::size_t* lower, const std::size_t* upper, const double* weight,
+                              const double* reaction, const double* c_s, double* share),
+              (m, lower, upper, weight, reaction, c_s, share))
+
 ParitySamples parity_samples(const std::vector<DepthSample>& at, std::size_t source_nodes) {
     ParitySamples s;
     const std::size_t n = at.size();
@@ -463,6 +484,12 @@ void sample_contact_speeds(const ParitySamples& s, unsigned p, std::size_t k0, s
     sample_speeds(m, s.lower.data() + off, s.upper.data() + off, s.weight.half(p) + k0, source, out);
 }
 
+void sample_capacity_shares(const ParitySamples& s, unsigned p, std::size_t k0, std::size_t m, const double* reaction,
+                            const double* c_s, double* share) {
+    const std::size_t off = static_cast<std::size_t>(s.weight.half(p) - s.weight.even()) + k0;
+    sample_shares(m, s.lower.data() + off, s.upper.data() + off, s.weight.half(p) + k0, reaction, c_s, share);
+}
+
 namespace {
 
 // The raw bits of x[i]: 0 exactly for +0.0 (flags are 0.0 or 1.0; speeds at rest are +0.0, see cross_motion).
@@ -502,6 +529,8 @@ std::size_t next_flagged(const double* flag, std::size_t i, std::size_t m) {
 }
 
 }  // namespace
+
+std::size_t rest_run_end(const double* w, std::size_t i, std::size_t m, bool rest) { return run_end(w, i, m, rest); }
 
 void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& speed, ParityArray* reaction,
                           std::int64_t n, unsigned shift) {

@@ -24,7 +24,7 @@ Simulator::Simulator(Parameters p, double start_time)
     if (coupled_friction()) {
         coupling_ = build_friction_coupling(params_, grid_, agrid_);
         for (auto* x : {&cross_speed_on_axial_, &cross_share_on_axial_}) x->assign(agrid_.nodes(), 0.0);
-        for (auto* x : {&cross_speed_on_torsion_, &cross_share_on_torsion_, &torsion_contact_})
+        for (auto* x : {&cross_speed_on_torsion_, &cross_share_on_torsion_, &torsion_contact_, &torsion_reaction_})
             x->assign(grid_.nodes(), 0.0);
         torsion_scratch_.resize(grid_.nodes());
         axial_scratch_.resize(agrid_.nodes());
@@ -50,7 +50,7 @@ Simulator::Simulator(const Simulator& o)
       coupling_(o.coupling_), cross_speed_on_axial_(o.cross_speed_on_axial_),
       cross_share_on_axial_(o.cross_share_on_axial_), cross_speed_on_torsion_(o.cross_speed_on_torsion_),
       cross_share_on_torsion_(o.cross_share_on_torsion_),
-      torsion_contact_(o.torsion_contact_), torsion_scratch_(o.torsion_scratch_), axial_scratch_(o.axial_scratch_),
+      torsion_contact_(o.torsion_contact_), torsion_reaction_(o.torsion_reaction_), torsion_scratch_(o.torsion_scratch_), axial_scratch_(o.axial_scratch_),
       well_(o.well_), well_weight_on_bit_(o.well_weight_on_bit_), sum_weights_(o.sum_weights_),
       axial_sum_weights_(o.axial_sum_weights_) {}
 
@@ -190,12 +190,27 @@ void Simulator::torsion_as_cross(std::int64_t step) {
     // The share of its static capacity a torsional node's reaction takes, needed only where the rotation is
     // at rest; the ends recorded their reactions.
     double* share = cross_share_on_axial_.half(p);
-    for (std::size_t i = 0; i < m; ++i) {
-        if (w[i] != 0.0) continue;
-        const DepthSample& at = coupling_.torsion_at_axial[k_first + 2 * i];
-        share[i] = at.weight == 0.0 ? torsion_share(at.lower)
-                                    : (1.0 - at.weight) * torsion_share(at.lower) + at.weight * torsion_share(at.lower + 1);
+    if (state_.step < 2) {  // some nodes not updated yet (no reaction): node by node
+        for (std::size_t i = 0; i < m; ++i) {
+            if (w[i] != 0.0) continue;
+            const DepthSample& at = coupling_.torsion_at_axial[k_first + 2 * i];
+            share[i] = at.weight == 0.0 ? torsion_share(at.lower)
+                                        : (1.0 - at.weight) * torsion_share(at.lower) +
+                                              at.weight * torsion_share(at.lower + 1);
+        }
+        return;
     }
+    // Per stretch at rest: the reactions of the torsional nodes it lies on (the numbers interior_side_friction
+    // gives), then their shares.
+    torsion_reaction_.front() = state_.top_side_friction;
+    torsion_reaction_.back() = state_.bit_side_friction;
+    const std::vector<DepthSample>& on = coupling_.torsion_at_axial;
+    for_each_rest_run(w, m, [&](std::size_t i, std::size_t e) {
+        const std::size_t j_lo = on[k_first + 2 * i].lower, j_hi = on[k_first + 2 * (e - 1)].lower + 1;
+        interior_side_frictions(waves_, speed_, sum_weights_, state_.step, j_lo, j_hi, torsion_reaction_);
+        sample_capacity_shares(coupling_.torsion_on_axial, p, i, e - i, torsion_reaction_.even(),
+                               coupling_.torsion_law.lattice.c_s.even(), share + i);
+    });
 }
 
 CrossMotion Simulator::axial_cross_at(std::size_t j) const {
@@ -212,8 +227,10 @@ void Simulator::axial_as_cross(std::int64_t step) {
     double* w = cross_speed_on_torsion_.half(p);
     sample_contact_speeds(coupling_.axial_on_torsion, p, 0, m, aspeed_.even(), w);
     double* share = cross_share_on_torsion_.half(p);
-    for (std::size_t i = 0; i < m; ++i)
-        if (w[i] == 0.0) share[i] = axial_share(coupling_.axial_at_torsion[j_first + 2 * i]);
+    for_each_rest_run(w, m, [&](std::size_t i, std::size_t e) {
+        sample_capacity_shares(coupling_.axial_on_torsion, p, i, e - i, areaction_.even(),
+                               coupling_.axial_law.lattice.c_s.even(), share + i);
+    });
 }
 
 void Simulator::step_axial(std::int64_t step) {

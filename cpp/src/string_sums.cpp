@@ -1,5 +1,7 @@
 #include "drillstring/string_sums.hpp"
 
+#include <algorithm>
+
 #include "clones.hpp"
 
 namespace drillstring {
@@ -118,6 +120,20 @@ DS_DISPATCHED(energy_sums, DS_SUMS_PARAMS, DS_SUMS_ARGS)
 #undef DS_SUMS_PARAMS
 #undef DS_SUMS_ARGS
 
+// Each node's friction (kNodes) into out: the terms of the sums above, one by one.
+template <Nodes kNodes>
+DS_KERNEL void frictions_body(const FrictionStreams& f, std::size_t m, double* __restrict out) {
+    for (std::size_t i = 0; i < m; ++i) out[i] = kNodes == Nodes::Fresh ? fresh_friction(f, i) : settled_friction(f, i);
+}
+#define DS_FRICTIONS_PARAMS (FrictionStreams f, std::size_t m, double* out)
+#define DS_FRICTIONS_ARGS (f, m, out)
+DS_KERNEL void fresh_frictions_kernel DS_FRICTIONS_PARAMS { frictions_body<Nodes::Fresh> DS_FRICTIONS_ARGS; }
+DS_KERNEL void settled_frictions_kernel DS_FRICTIONS_PARAMS { frictions_body<Nodes::Settled> DS_FRICTIONS_ARGS; }
+DS_DISPATCHED(fresh_frictions, DS_FRICTIONS_PARAMS, DS_FRICTIONS_ARGS)
+DS_DISPATCHED(settled_frictions, DS_FRICTIONS_PARAMS, DS_FRICTIONS_ARGS)
+#undef DS_FRICTIONS_PARAMS
+#undef DS_FRICTIONS_ARGS
+
 // Where index j of a parity array lives: its half and the position in it.
 const double* at(const ParityArray& x, std::size_t j) { return x.half(j & 1u) + (j >> 1); }
 
@@ -135,6 +151,29 @@ SumWeights sum_weights(const std::vector<double>& seg_impedance, const std::vect
     return {ParityArray(seg_impedance), ParityArray(node_viscous), ParityArray(inv)};
 }
 
+namespace {
+
+FrictionStreams friction_streams(const ParityArray& c, const ParityArray& w, const SumWeights& k, std::size_t j0) {
+    return FrictionStreams{at(c, j0 - 1), at(c, j0), at(w, j0 - 1), at(w, j0), at(w, j0 + 1),
+                           at(k.impedance, j0 - 1), at(k.impedance, j0), at(k.viscous, j0)};
+}
+
+}  // namespace
+
+void interior_side_frictions(const ParityArray& c, const ParityArray& w, const SumWeights& k, std::int64_t step,
+                             std::size_t j_lo, std::size_t j_hi, ParityArray& out) {
+    const std::size_t n = c.size();  // segments; interior nodes 1..n − 1
+    const std::size_t last = std::min(j_hi, n - 1);
+    const unsigned fresh = static_cast<unsigned>(step & 1);
+    for (unsigned p = 0; p < 2; ++p) {
+        std::size_t j0 = std::max<std::size_t>(j_lo, p ? 1 : 2);
+        if ((j0 & 1u) != p) ++j0;  // the first node of parity p
+        if (n < 2 || j0 > last) continue;
+        (fresh == p ? fresh_frictions : settled_frictions)(friction_streams(c, w, k, j0), (last - j0) / 2 + 1,
+                                                           out.half(p) + (j0 >> 1));
+    }
+}
+
 void string_sums(const ParityArray& c, const ParityArray& w, const SumWeights& k, std::int64_t step, bool friction,
                  bool energy, double& friction_sum, double& energy_sum) {
     const std::size_t n = c.size();  // segments; interior nodes 1..n − 1
@@ -144,10 +183,7 @@ void string_sums(const ParityArray& c, const ParityArray& w, const SumWeights& k
     const EnergyStreams e{c.even(), c.odd(), k.inv_two_impedance.even(), k.inv_two_impedance.odd()};
     const std::size_t pairs = n / 2;
     double sum[2] = {0.0, 0.0}, pair_sum = 0.0;
-    auto streams = [&](std::size_t j0) {
-        return FrictionStreams{at(c, j0 - 1), at(c, j0), at(w, j0 - 1), at(w, j0), at(w, j0 + 1),
-                               at(k.impedance, j0 - 1), at(k.impedance, j0), at(k.viscous, j0)};
-    };
+    auto streams = [&](std::size_t j0) { return friction_streams(c, w, k, j0); };
     if (friction && n >= 3)  // the even interior nodes 2, 4, ...
         (fresh == 0 ? fresh_sums : settled_sums)(streams(2), e, (n - 3) / 2 + 1, &sum[0], nullptr);
     if (friction && n >= 2) {  // the odd ones 1, 3, ..., n/2 of them

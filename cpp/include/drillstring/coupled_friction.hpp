@@ -34,6 +34,7 @@
 // step was not below 1e-9 of its speed, whose other component is at rest, or a section joint takes the scalar
 // solve (solve_coupled_node, solve_smooth_parts) from where the batch got to.
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -116,6 +117,26 @@ void split_coupled_law(CoupledNodeLaw& law, const std::vector<double>& seg_imped
 // kContactRestSpeed); `source` the other grid's contact speeds in its storage order.
 void sample_contact_speeds(const ParitySamples& s, unsigned p, std::size_t k0, std::size_t m, const double* source,
                            double* out);
+
+// The share of their static capacity the other grid's reactions take at the nodes k0 .. k0 + m − 1 of half p
+// (share[0 .. m), nodes whose contact speed is 0: it is read only there): each of the other grid's nodes as
+// capacity_share(reaction, c_s), interpolated as sample_at; `reaction` and `c_s` in the other grid's storage order.
+void sample_capacity_shares(const ParitySamples& s, unsigned p, std::size_t k0, std::size_t m, const double* reaction,
+                            const double* c_s, double* share);
+
+// The end of the run from i on (i < m) of values w that are (rest) or are not +0.0, a contact at rest.
+std::size_t rest_run_end(const double* w, std::size_t i, std::size_t m, bool rest);
+
+// f(i, e) for each run [i, e) of contact speeds at rest (+0.0) among w[0 .. m), in order.
+template <class F>
+void for_each_rest_run(const double* w, std::size_t m, F&& f) {
+    for (std::size_t i = 0; i < m;) {
+        const bool rest = w[i] == 0.0 && !std::signbit(w[i]);
+        const std::size_t e = rest_run_end(w, i, m, rest);
+        if (rest) f(i, e);
+        i = e;
+    }
+}
 
 // One part of a node's contact for the smooth branch: capacities, transition speed in the node's units,
 // contact radius k (1 axially) and the other component's contact speed w ≠ 0 there.

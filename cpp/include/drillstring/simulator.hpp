@@ -125,6 +125,7 @@ private:
     // its static capacity its reaction takes.
     ParityArray cross_speed_on_axial_, cross_share_on_axial_, cross_speed_on_torsion_, cross_share_on_torsion_;
     ParityArray torsion_contact_;                    // r·ω per torsional node
+    ParityArray torsion_reaction_;                   // side friction per torsional node (torsion_as_cross)
     CoupledScratch torsion_scratch_, axial_scratch_;  // working arrays of the batch solves
     void step_axial(std::int64_t n);  // the axial half of step n: waves, top, bit (before the torsional nodes)
     // What node j sent into the segment below (α) and above (β) at its last update, recovered from the

@@ -28,6 +28,11 @@ SumWeights sum_weights(const std::vector<double>& seg_impedance, const std::vect
 void string_sums(const ParityArray& c, const ParityArray& w, const SumWeights& k, std::int64_t step, bool friction,
                  bool energy, double& friction_sum, double& energy_sum);
 
+// The interior nodes' side friction at their last update, the terms of friction_sum (the same numbers), for the
+// nodes j_lo ≤ j ≤ j_hi (those that are interior) into `out` (sized as the nodes; the others left as they are).
+void interior_side_frictions(const ParityArray& c, const ParityArray& w, const SumWeights& k, std::int64_t step,
+                             std::size_t j_lo, std::size_t j_hi, ParityArray& out);
+
 // The energy sum alone (the axial lattice's).
 double wave_energy_sum(const ParityArray& c, const SumWeights& k);
 
