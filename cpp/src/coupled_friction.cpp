@@ -157,12 +157,15 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
 // closed form (coulomb_node_speed with coulomb_constants written out, the same operations, branch-free).
 template <bool kAxial>
 static inline __attribute__((always_inline)) void resting_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
-    (void)x_up, (void)x_down, (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint, (void)y_out,
-        (void)root;  // the moving law's
+    (void)x_up, (void)x_down, (void)w_other, (void)kk, (void)vc2, (void)drop, (void)joint,
+        (void)y_out;  // the moving law's
+    // The disc's remainder first, in a loop of its own (as moving_nodes_body: the square root's latency then
+    // overlaps across iterations).
+    for (std::size_t i = 0; i < m; ++i) root[i] = std::sqrt(std::max(0.0, 1.0 - share[i] * share[i]));
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
         const double R = kAxial ? alpha - beta + weight[i] : alpha - beta;
-        const double scale = std::sqrt(std::max(0.0, 1.0 - share[i] * share[i]));
+        const double scale = root[i];
         const double c_s = scale * cs[i], c_d = scale * cd[i], mass = M[i], wc = transition[i], r = std::abs(R);
         const bool band = wc > 0.0;
         const double slide_on = pick(band, c_s, std::min(c_d * (1.0 + kSlideOnMargin), c_s));
