@@ -42,14 +42,20 @@ CoupledNodeLaw node_law(const std::vector<double>& M, const std::vector<double>&
     return law;
 }
 
-// Newton steps of a batch pass: from the predicted speed (below) one step leaves round-off at most nodes of a
-// well-resolved string (the problems are well conditioned, the friction's slope far below M); where it does not,
-// further passes take more (update_coupled_nodes).
-constexpr int kBatchNewtonSteps = 1;
+// A batch pass takes one Halley step per node (moving_nodes_body): from the predicted speed it leaves round-off at
+// nearly every node of a well-resolved string (the problems are well conditioned, the friction's slope far below
+// M); where it does not, further passes take more (update_coupled_nodes).
 constexpr int kBatchPasses = 4;  // at most, before the scalar finish
 constexpr double kConverged = 1e-9;  // as solve_smooth_parts: exact to round-off past this step
 constexpr double kRoundOff = 5e-17;   // or when the error the last step leaves is below this share of the speed
-constexpr double kShortStep = 1e-2;  // a step this share of s/k or shorter: g'' the same over it
+
+// 12·g'²·s¹⁰ times the error a Halley step δ leaves less kRoundOff of the new speed y, from bounds over the step:
+// g2 ≥ |g''|·s⁵ and g3 ≥ |g'''|·s⁵, g1 ≤ g', s_min2 ≤ s², sq ≥ s (moving_nodes_body). ≤ 0: done.
+inline double error_bound(double g2, double g3, double g1, double s_min2, double sq, double step, double y) {
+    const double s4 = s_min2 * s_min2;
+    return (3.0 * g2 * g2 + 2.0 * g1 * g3 * s4 * sq) * (step * step * step) -
+           12.0 * kRoundOff * (g1 * g1) * (s4 * s4 * s_min2) * y;
+}
 
 // A run of consecutive active nodes of one grid: node i reads its slots a[i] (j−1) and b[i] (j), its previous
 // speed x[i] and its constants at index i.
@@ -74,17 +80,18 @@ struct BatchStreams {
     s.a, s.b, s.x, s.q, s.x_up, s.x_down, s.weight, s.w, s.share, s.M, s.inv_m, s.cs, s.cd, s.k, s.transition, s.vc2, s.drop,      \
         s.two_za, s.two_zb, s.joint, s.y, s.flag, s.root
 
-// The other component moving (w > 0): the smooth branch by Newton steps on g = M·y + f(s)·k·y/s − |R|, each as
-// (g·s³)/(g'·s³), one square root and one division. Where the node is done it writes x[i], a[i], b[i] (and
-// q[i]), else flag[i] = 1 and y[i] = where the steps got to. A step δ leaves an error of about g''·δ²/(2g'),
-// |g''| = 3·c·k³·(k·y)·w²/s⁵ from the direction cosine's curvature (f is piecewise linear in s): done when that
-// is below kRoundOff of y (or the step itself below kConverged).
+// The other component moving (w > 0): the smooth branch by a Halley step on g = M·y + f(s)·k·y/s − |R|. f is
+// piecewise linear in s, so in each branch g = M·y − d·k·y + c·k·y/s − |R|: its curvature is the direction
+// cosine's, g' = M − d·k + c·k·w²/s³, g'' = −3·c·k³·y·w²/s⁵, g''' = −3·c·k³·w²·(w² − 4k²y²)/s⁷. With G = g·s³ and
+// G' = g'·s³ the step 2g·g'/(2g'² − g·g'') is 2·G·G'·s²/(2·G'²·s² + 3·c·k²·(k·y)·w²·G): one square root and one
+// division, as a Newton step, but cubic. Where the node is done it writes x[i], a[i], b[i] (and q[i]), else
+// flag[i] = 1 and y[i] = where the step got to. A step δ leaves an error of about |3g''² − 2g'·g'''|·δ³/(12g'²):
+// done when a bound of that is below kRoundOff of y (or the step itself below kConverged).
 //
 // kAgain: a further step for the nodes still flagged, from where they got to (the others are left as they are).
 template <bool kAxial, bool kAgain>
 static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t m, DS_BATCH_POINTERS) {
     (void)share, (void)transition, (void)q;  // the resting law's
-    static_assert(kBatchNewtonSteps == 1, "the two loops below take one step");
     constexpr double inf = std::numeric_limits<double>::infinity();
     // Two loops: the start and its contact speed's square root first, then the step. In one loop the chain
     // sqrt → division → tests is longer than the out-of-order window can hide across iterations; split, each
@@ -119,24 +126,27 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
         const bool band = s2 < v2;
         const double c = pick(band, c_s, c_d), d = pick(band, d_band, 0.0);
         const double F = mass * y - d * ky - r;
-        const double num = F * s3 + c * ky * s2;              // g·s³
-        const double den = (mass - d * k) * s3 + c * k * w2;  // g'·s³
-        const bool above = num > 0.0;  // past the root
+        const double G = F * s3 + c * ky * s2;               // g·s³
+        const double G1 = (mass - d * k) * s3 + c * k * w2;  // g'·s³
+        const double curve = 3.0 * c * k * k * w2;           // −g''·s⁵/(k·y)
+        const bool above = G > 0.0;  // past the root
         hi = pick(above, y, hi);
         lo = pick(above, lo, y);
-        const double newton = y - num / den;
-        const bool inside = den > 0.0 && newton >= lo && newton <= hi;
-        const double next = pick(inside, newton, 0.5 * (lo + hi));
+        const double den = 2.0 * G1 * G1 * s2 + curve * ky * G;
+        const double halley = y - 2.0 * G * G1 * s2 / den;
+        const bool inside = den > 0.0 && halley >= lo && halley <= hi;
+        const double next = pick(inside, halley, 0.5 * (lo + hi));
         const double step = pick(inside, std::abs(next - y), inf);
-        // (the error the step leaves − kRoundOff·y)·2g'·s⁵: ≤ 0 when done. g'' is proportional to k·y, taken at
-        // the larger end of the step; its other factors hold for a step short against s/k that does not cross
-        // the band's edge (a kink of g).
-        const double k_next = k * next;
-        const bool smooth = k * step <= kShortStep * sq && (k_next * k_next + w2 < v2) == band;
-        const double left = pick(smooth,
-                                 3.0 * c * k * k * k * std::max(ky, k_next) * w2 * step * step -
-                                     2.0 * kRoundOff * den * s2 * next,
-                                 inf);
+        // The error bound over [y_min, y_top], the step and once more its length beyond (the root lies within
+        // about a step of next): |g''| and |g'''| grow as s falls, so both are taken with the least contact speed
+        // there, g'' with the largest k·y, g' at its least, M − d·k (|g'''|·s⁷ ≤ 3·c·k³·w²·4s²). It holds while
+        // that interval does not cross the band's edge (a kink of g).
+        const double y_min = std::max(0.0, std::min(y, next) - step), y_top = std::max(y, next) + step;
+        const double ky_min = k * y_min, ky_top = k * y_top, s_min2 = ky_min * ky_min + w2;
+        const double g1 = mass - d * k;
+        const double edge = s2 - v2;  // each end on the same side of the edge as y: a product > 0
+        const bool smooth = std::min(g1, std::min(edge * (s_min2 - v2), edge * (ky_top * ky_top + w2 - v2))) > 0.0;
+        const double left = pick(smooth, error_bound(curve * ky_top, 4.0 * k * curve, g1, s_min2, sq, step, next), inf);
         y = next;
         // Without friction (C_s = 0) the node is free; R = 0 leaves it at rest.
         const bool solved = step <= kConverged * y || left <= 0.0;
@@ -591,7 +601,7 @@ void update_coupled_nodes(const CoupledGrid& g, ParityArray& c, ParityArray& spe
             if (rest) {
                 (g.axial ? axial_resting : torsion_resting)(e - i, run);
             } else {
-                // One Newton step for every node; further vectorised ones while more than a sixteenth of the run
+                // One Halley step for every node; further vectorised ones while more than a sixteenth of the run
                 // needs them (a scalar finish costs about as much as a vector step for sixteen nodes).
                 (g.axial ? axial_moving : torsion_moving)(e - i, run);
                 for (int pass = 1; pass < kBatchPasses && 16 * count_flagged(flag + i, e - i) > e - i; ++pass)

@@ -24,15 +24,13 @@
 // component's friction does non-negative work on its own speed, so the split dissipates as the law it
 // approximates does; at constant speeds it is the exact law at every node.
 //
-// Batch solve (the ramp, model 0). Every active interior node of a step at once, on the parity storage, with
-// the smooth branch squared so that an iteration needs no square root: for y = |x| in [0, |R|/M] the root of
-// M·y + f(s)·k·y/s = |R| is the root of
-//   P(y) = E²·s² − c²·(k·y)²,   E = |R| − M·y + d·k·y,   s² = (k·y)² + w²,
-// (c, d) = (C_s, (C_s − C_d)/(k·ω_c)) in the band s < k·ω_c, (C_d, 0) beyond: f·k·y = E·s there, and
-// P = −g·s·(E·s + c·k·y) with g the balance above, so P has the sign of −g and the same root in the bracket.
-// A fixed number of safeguarded Newton steps for all nodes (branch-free, so it vectorises); a node whose last
-// step was not below 1e-9 of its speed, whose other component is at rest, or a section joint takes the scalar
-// solve (solve_coupled_node, solve_smooth_parts) from where the batch got to.
+// Batch solve (the ramp, model 0; cpp/src/coupled_friction.cpp, docs/numerics.md "The batch solve"). Every active
+// interior node of a step at once, on the parity storage, in runs whose other component moves or rests. Resting:
+// the disc-scaled law in closed form. Moving: one branch-free Halley step on the balance from the speed predicted
+// with the friction of the node's last update (one square root, one division), further vectorised passes where many
+// nodes of a run are not yet at round-off. A node left unconverged, a section joint whose other component moves,
+// and every node under the stick band take the scalar solve (solve_coupled_node, solve_smooth_parts) from where
+// the batch got to.
 #pragma once
 #include <cmath>
 #include <cstddef>
