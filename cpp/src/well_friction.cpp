@@ -109,21 +109,35 @@ DS_DISPATCHED(lump_nodes, (std::size_t segs, const double* hs, const double* hd,
                double* ad),
               (segs, hs, hd, ns, nd, as, ad))
 
-// C_s, C_d and drop of a coupled node law's lattice (its parity storage) from the node capacities, one half at a
-// time: node j = 2k + p of the n nodes at index k of half p; inv_v the inverse transition contact speed 1/(k·ω_c)
-// per node (0 without a band).
-DS_KERNEL void refresh_law_kernel(std::size_t n, unsigned p, const double* __restrict cs, const double* __restrict cd,
-                                  const double* __restrict inv_v, double* __restrict law_cs, double* __restrict law_cd,
-                                  double* __restrict drop) {
-    for (std::size_t k = 0, j = p; j < n; ++k, j += 2) {
-        law_cs[k] = cs[j];
-        law_cd[k] = cd[j];
-        drop[k] = (cs[j] - cd[j]) * inv_v[j];
+// With a coupled node law: node j's C_s = h_s[j−1] + h_s[j] and C_d likewise into node_static/node_dynamic (index
+// order) and the law's lattice (C_s, C_d and the fall (C_s − C_d)·inv_v on its parity storage) in one pass, over the
+// pairs of interior nodes 2k + 1 (odd half, index k) and 2k + 2 (even half, index k + 1), so that the lattice's
+// streams are contiguous (the sums of lump_nodes), without reading the node arrays back.
+DS_KERNEL void lump_law_pairs_kernel(std::size_t pairs, const double* __restrict hs, const double* __restrict hd,
+                                     const double* __restrict inv_v, double* __restrict ns, double* __restrict nd,
+                                     double* __restrict cs_odd, double* __restrict cd_odd, double* __restrict drop_odd,
+                                     double* __restrict cs_even, double* __restrict cd_even,
+                                     double* __restrict drop_even) {
+    for (std::size_t k = 0; k < pairs; ++k) {
+        const std::size_t j = 2 * k + 1;
+        const double s1 = hs[j - 1] + hs[j], d1 = hd[j - 1] + hd[j];
+        const double s2 = hs[j] + hs[j + 1], d2 = hd[j] + hd[j + 1];
+        ns[j] = s1;
+        nd[j] = d1;
+        ns[j + 1] = s2;
+        nd[j + 1] = d2;
+        cs_odd[k] = s1;
+        cd_odd[k] = d1;
+        drop_odd[k] = (s1 - d1) * inv_v[j];
+        cs_even[k + 1] = s2;
+        cd_even[k + 1] = d2;
+        drop_even[k + 1] = (s2 - d2) * inv_v[j + 1];
     }
 }
-DS_DISPATCHED(refresh_law, (std::size_t n, unsigned p, const double* cs, const double* cd, const double* inv_v,
-                            double* law_cs, double* law_cd, double* drop),
-              (n, p, cs, cd, inv_v, law_cs, law_cd, drop))
+DS_DISPATCHED(lump_law_pairs,
+              (std::size_t pairs, const double* hs, const double* hd, const double* inv_v, double* ns, double* nd,
+               double* cs_odd, double* cd_odd, double* drop_odd, double* cs_even, double* cd_even, double* drop_even),
+              (pairs, hs, hd, inv_v, ns, nd, cs_odd, cd_odd, drop_odd, cs_even, cd_even, drop_even))
 
 std::vector<double> inverse_contact_speed(const CoupledNodeLaw& law) {
     std::vector<double> inv(law.k.size(), 0.0);
@@ -278,22 +292,49 @@ void interpolate_torsion_tension(WellFriction& w) {
 
 namespace {
 
+// The coupled path of a refresh: node capacities and the law's lattice from the n half-cells (lump_law_pairs and
+// the nodes it leaves: the ends and, for an even n, the last interior node). The parts from the half-cell above
+// (node_static_above) keep their construction values: only the joints need them, and refresh_joints updates
+// those from the half-cells.
+template <class G>
+void lump_into_law(std::size_t n, const double* hs, const double* hd, const double* inv_v, G& g, CoupledLattice& l) {
+    g.node_static.resize(n + 1);
+    g.node_dynamic.resize(n + 1);
+    double* ns = g.node_static.data();
+    double* nd = g.node_dynamic.data();
+    const std::size_t pairs = n >= 1 ? (n - 1) / 2 : 0;  // interior nodes 1 .. n − 1
+    lump_law_pairs(pairs, hs, hd, inv_v, ns, nd, l.c_s.odd(), l.c_d.odd(), l.drop.odd(), l.c_s.even(),
+                   l.c_d.even(), l.drop.even());
+    auto node = [&](std::size_t j, double s, double d) {
+        ns[j] = s;
+        nd[j] = d;
+        const unsigned p = j & 1u;
+        l.c_s.half(p)[j >> 1] = s;
+        l.c_d.half(p)[j >> 1] = d;
+        l.drop.half(p)[j >> 1] = (s - d) * inv_v[j];
+    };
+    node(0, hs[0], hd[0]);
+    for (std::size_t j = 2 * pairs + 1; j < n; ++j) node(j, hs[j - 1] + hs[j], hd[j - 1] + hd[j]);
+    node(n, hs[n - 1], hd[n - 1]);
+}
+
 template <class G>
 void refresh(const SegmentContact& c, const std::vector<double>& tension, WellFriction& w, G& g,
              CoupledNodeLaw* law, std::vector<double>* inv_speed, std::vector<JointContact>* joints) {
     const std::size_t n = c.segments();
-    w.half_static.resize(n);
-    w.half_dynamic.resize(n);
+    // Sized for the larger grid (build_well_friction); the independent path's lumping takes the size as n.
+    if (!law || w.half_static.size() < n) {
+        w.half_static.resize(n);
+        w.half_dynamic.resize(n);
+    }
     half_cell_capacities(c, tension.data(), w.half_static.data(), w.half_dynamic.data());
-    lump_half_cells(w.half_static, w.half_dynamic, g.node_static, g.node_dynamic, g.node_static_above,
-                    g.node_dynamic_above);
     if (law) {
         if (inv_speed->size() != law->k.size()) *inv_speed = inverse_contact_speed(*law);
-        CoupledLattice& l = law->lattice;
-        for (unsigned p = 0; p < 2; ++p)
-            refresh_law(n + 1, p, g.node_static.data(), g.node_dynamic.data(), inv_speed->data(), l.c_s.half(p),
-                        l.c_d.half(p), l.drop.half(p));
+        lump_into_law(n, w.half_static.data(), w.half_dynamic.data(), inv_speed->data(), g, law->lattice);
         refresh_joints(*joints, w.half_static, w.half_dynamic);
+    } else {
+        lump_half_cells(w.half_static, w.half_dynamic, g.node_static, g.node_dynamic, g.node_static_above,
+                        g.node_dynamic_above);
     }
 }
 

@@ -55,7 +55,7 @@ struct AxialGrid {
     // Per node: depth, lumped buoyed weight W_j (half of each adjacent segment), axial side-friction static
     // capacity and sliding force [N], viscous coefficient d_j = k_a·dt·(ζ_{j−1} + ζ_j)/2.
     std::vector<double> node_depth, node_weight, node_static, node_dynamic, node_viscous;
-    std::vector<double> node_static_above, node_dynamic_above;  // the parts from the half-cell above the node
+    std::vector<double> node_static_above, node_dynamic_above;  // the parts from the half-cell above the node (grid.hpp)
     double total_weight = 0.0;  // Σ W_j = buoyed weight of the string, N
     // The interior kernel's per-node constants in the parity storage (parity_array.hpp): W_j, C_s, C_d,
     // M_j = ζ_{j−1} + ζ_j + d_j, 1/M_j, 2ζ_{j−1} and 2ζ_j (0 where an end has no segment); and ζ per segment.

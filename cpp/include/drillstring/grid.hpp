@@ -34,6 +34,8 @@ struct Grid {
     // Per node j (0..N): depth, static capacity C_s, sliding torque C_d, viscous coefficient d.
     std::vector<double> node_depth, node_static, node_dynamic, node_viscous;
     // The part of C_s, C_d that comes from the half-cell above the node (segment j−1); the rest is from below.
+    // With coupled friction a well's refresh leaves them at their construction values: only the joints read them,
+    // and the refresh updates the joints' halves itself (well_friction.cpp).
     std::vector<double> node_static_above, node_dynamic_above;
     // node_static and node_dynamic in the parity storage of the interior kernels (wave.hpp), kept equal to them
     // by split_node_friction (not refreshed with coupled friction, whose batch keeps its own: coupled_friction.hpp).
