@@ -109,35 +109,37 @@ DS_DISPATCHED(lump_nodes, (std::size_t segs, const double* hs, const double* hd,
                double* ad),
               (segs, hs, hd, ns, nd, as, ad))
 
-// With a coupled node law: node j's C_s = h_s[j−1] + h_s[j] and C_d likewise into node_static/node_dynamic (index
-// order) and the law's lattice (C_s, C_d and the fall (C_s − C_d)·inv_v on its parity storage) in one pass, over the
-// pairs of interior nodes 2k + 1 (odd half, index k) and 2k + 2 (even half, index k + 1), so that the lattice's
-// streams are contiguous (the sums of lump_nodes), without reading the node arrays back.
-DS_KERNEL void lump_law_pairs_kernel(std::size_t pairs, const double* __restrict hs, const double* __restrict hd,
-                                     const double* __restrict inv_v, double* __restrict ns, double* __restrict nd,
-                                     double* __restrict cs_odd, double* __restrict cd_odd, double* __restrict drop_odd,
-                                     double* __restrict cs_even, double* __restrict cd_even,
-                                     double* __restrict drop_even) {
-    for (std::size_t k = 0; k < pairs; ++k) {
-        const std::size_t j = 2 * k + 1;
-        const double s1 = hs[j - 1] + hs[j], d1 = hd[j - 1] + hd[j];
-        const double s2 = hs[j] + hs[j + 1], d2 = hd[j] + hd[j + 1];
-        ns[j] = s1;
-        nd[j] = d1;
-        ns[j + 1] = s2;
-        nd[j + 1] = d2;
-        cs_odd[k] = s1;
-        cd_odd[k] = d1;
-        drop_odd[k] = (s1 - d1) * inv_v[j];
-        cs_even[k + 1] = s2;
-        cd_even[k + 1] = d2;
-        drop_even[k + 1] = (s2 - d2) * inv_v[j + 1];
+// With a coupled node law: the node capacities in index order (lump_nodes' sums) and then the law's lattice from
+// them in one pass over the node pairs 2k, 2k + 1 (both halves at index k): C_s, C_d and the fall
+// (C_s − C_d)·inv_v on the parity storage.
+DS_KERNEL void lump_pairs_kernel(std::size_t segs, const double* __restrict hs, const double* __restrict hd,
+                                 double* __restrict ns, double* __restrict nd) {
+    for (std::size_t j = 1; j < segs; ++j) {
+        ns[j] = hs[j - 1] + hs[j];
+        nd[j] = hd[j - 1] + hd[j];
     }
 }
-DS_DISPATCHED(lump_law_pairs,
-              (std::size_t pairs, const double* hs, const double* hd, const double* inv_v, double* ns, double* nd,
-               double* cs_odd, double* cd_odd, double* drop_odd, double* cs_even, double* cd_even, double* drop_even),
-              (pairs, hs, hd, inv_v, ns, nd, cs_odd, cd_odd, drop_odd, cs_even, cd_even, drop_even))
+DS_DISPATCHED(lump_pairs, (std::size_t segs, const double* hs, const double* hd, double* ns, double* nd),
+              (segs, hs, hd, ns, nd))
+
+DS_KERNEL void split_law_kernel(std::size_t pairs, const double* __restrict ns, const double* __restrict nd,
+                                const double* __restrict inv_v, double* __restrict cs_even, double* __restrict cd_even,
+                                double* __restrict drop_even, double* __restrict cs_odd, double* __restrict cd_odd,
+                                double* __restrict drop_odd) {
+    for (std::size_t k = 0; k < pairs; ++k) {
+        const double s0 = ns[2 * k], d0 = nd[2 * k], s1 = ns[2 * k + 1], d1 = nd[2 * k + 1];
+        cs_even[k] = s0;
+        cd_even[k] = d0;
+        drop_even[k] = (s0 - d0) * inv_v[2 * k];
+        cs_odd[k] = s1;
+        cd_odd[k] = d1;
+        drop_odd[k] = (s1 - d1) * inv_v[2 * k + 1];
+    }
+}
+DS_DISPATCHED(split_law,
+              (std::size_t pairs, const double* ns, const double* nd, const double* inv_v, double* cs_even,
+               double* cd_even, double* drop_even, double* cs_odd, double* cd_odd, double* drop_odd),
+              (pairs, ns, nd, inv_v, cs_even, cd_even, drop_even, cs_odd, cd_odd, drop_odd))
 
 std::vector<double> inverse_contact_speed(const CoupledNodeLaw& law) {
     std::vector<double> inv(law.k.size(), 0.0);
@@ -292,30 +294,27 @@ void interpolate_torsion_tension(WellFriction& w) {
 
 namespace {
 
-// The coupled path of a refresh: node capacities and the law's lattice from the n half-cells (lump_law_pairs and
-// the nodes it leaves: the ends and, for an even n, the last interior node). The parts from the half-cell above
-// (node_static_above) keep their construction values: only the joints need them, and refresh_joints updates
-// those from the half-cells.
+// The coupled path of a refresh: node capacities and the law's lattice from the n half-cells. The parts from the
+// half-cell above (node_static_above) keep their construction values: only the joints need them, and
+// refresh_joints updates those from the half-cells.
 template <class G>
 void lump_into_law(std::size_t n, const double* hs, const double* hd, const double* inv_v, G& g, CoupledLattice& l) {
     g.node_static.resize(n + 1);
     g.node_dynamic.resize(n + 1);
     double* ns = g.node_static.data();
     double* nd = g.node_dynamic.data();
-    const std::size_t pairs = n >= 1 ? (n - 1) / 2 : 0;  // interior nodes 1 .. n − 1
-    lump_law_pairs(pairs, hs, hd, inv_v, ns, nd, l.c_s.odd(), l.c_d.odd(), l.drop.odd(), l.c_s.even(),
-                   l.c_d.even(), l.drop.even());
-    auto node = [&](std::size_t j, double s, double d) {
-        ns[j] = s;
-        nd[j] = d;
-        const unsigned p = j & 1u;
-        l.c_s.half(p)[j >> 1] = s;
-        l.c_d.half(p)[j >> 1] = d;
-        l.drop.half(p)[j >> 1] = (s - d) * inv_v[j];
-    };
-    node(0, hs[0], hd[0]);
-    for (std::size_t j = 2 * pairs + 1; j < n; ++j) node(j, hs[j - 1] + hs[j], hd[j - 1] + hd[j]);
-    node(n, hs[n - 1], hd[n - 1]);
+    ns[0] = hs[0];
+    nd[0] = hd[0];
+    lump_pairs(n, hs, hd, ns, nd);
+    ns[n] = hs[n - 1];
+    nd[n] = hd[n - 1];
+    const std::size_t nodes = n + 1, pairs = nodes / 2;
+    split_law(pairs, ns, nd, inv_v, l.c_s.even(), l.c_d.even(), l.drop.even(), l.c_s.odd(), l.c_d.odd(), l.drop.odd());
+    if (nodes & 1u) {  // the last node, even, has no partner
+        l.c_s.even()[pairs] = ns[n];
+        l.c_d.even()[pairs] = nd[n];
+        l.drop.even()[pairs] = (ns[n] - nd[n]) * inv_v[n];
+    }
 }
 
 template <class G>
