@@ -379,7 +379,7 @@ void Simulator::step() {
                               &cross_speed_on_torsion_, &cross_share_on_torsion_, &torsion_scratch_},
                              waves_, speed_, nullptr, n, 0);
     else
-        update_interior(grid_, waves_, speed_, params_.side_friction_transition_speed, stick_band(), n);
+        update_interior(grid_, waves_, speed_, params_.side_friction_transition_speed, stick_band(), n, laws_);
     s.step = n;
     if (bit && axial() && params_.bit_model == static_cast<int>(BitModel::Regenerative)) record_history();
     check_finite_ends();
@@ -402,7 +402,7 @@ void Simulator::step_pair() {
     std::size_t done0 = 1;  // interior of step n0 done for nodes [1, done0)
     auto advance0 = [&](std::size_t upto) {
         upto = std::min(upto, segs);
-        if (done0 < upto) update_interior_range(grid_, c, speed, wc, band, n0, done0, upto);
+        if (done0 < upto) update_interior_range(grid_, c, speed, wc, band, n0, done0, upto, laws_);
         done0 = std::max(done0, upto);
     };
     advance0(1 + kChunk);
@@ -412,7 +412,7 @@ void Simulator::step_pair() {
     else state_.top_pending_motor_torque = state_.inputs.motor_torque;
     for (std::size_t s = 1; s < segs; s += kChunk) {
         advance0(s + 2 * kChunk);
-        update_interior_range(grid_, c, speed, wc, band, n1, s, std::min(s + kChunk, segs));
+        update_interior_range(grid_, c, speed, wc, band, n1, s, std::min(s + kChunk, segs), laws_);
     }
     advance0(segs);
     // Its bit reads c[N−1], written by node N−1 of step n0.

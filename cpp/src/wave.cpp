@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "clones.hpp"
 #include "drillstring/friction.hpp"
@@ -107,14 +108,14 @@ DS_DISPATCHED(band_nodes,
                double omega_c, std::size_t m),
               (a, b, w, cs, cd, z, inv_m, omega_c, m))
 
-// A section joint: impedance za above, zb below.
-void joint_node(const Grid& g, ParityArray& c, ParityArray& w, std::size_t j, double omega_c, bool stick_band) {
+// A section joint: impedance za above, zb below. `law`: coulomb_constants of the node (its inv_m is 1/M).
+void joint_node(const Grid& g, ParityArray& c, ParityArray& w, std::size_t j, double omega_c, bool stick_band,
+                const CoulombConstants& law) {
     const double za = g.seg_impedance[j - 1], zb = g.seg_impedance[j];
     const double alpha = c[j - 1], beta = c[j];
     const double cs = g.node_static[j], cd = g.node_dynamic[j];
-    const double M = za + zb + g.node_viscous[j];
-    const double omega = stick_band ? band_node_speed(alpha - beta, cs, cd, 1.0 / M, omega_c, w[j])
-                                    : coulomb_node_speed(alpha - beta, cs, cd, coulomb_constants(cs, cd, M, omega_c), w[j]);
+    const double omega = stick_band ? band_node_speed(alpha - beta, cs, cd, law.inv_m, omega_c, w[j])
+                                    : coulomb_node_speed(alpha - beta, cs, cd, law, w[j]);
     w[j] = omega;
     c[j - 1] = alpha - 2.0 * za * omega;
     c[j] = beta + 2.0 * zb * omega;
@@ -138,25 +139,43 @@ NodeStreams streams_from(const Grid& g, ParityArray& c, ParityArray& speed, std:
 
 }  // namespace
 
+const CoulombConstants& SectionLaws::at(std::size_t entry, double c_s, double c_d, double M, double omega_c) {
+    if (entry >= entries_.size()) entries_.resize(entry + 1);
+    Entry& e = entries_[entry];
+    const double key[4] = {c_s, c_d, M, omega_c};
+    // The bits, not the values: -0.0 and 0.0 may give different constants, and a NaN is never equal to itself.
+    if (!e.valid || std::memcmp(e.key, key, sizeof key) != 0) {
+        std::memcpy(e.key, key, sizeof key);
+        e.law = coulomb_constants(c_s, c_d, M, omega_c);
+        e.valid = true;
+    }
+    return e.law;
+}
+
 void update_interior_range(const Grid& g, ParityArray& c, ParityArray& speed, double omega_c, bool stick_band,
-                           std::int64_t n, std::size_t lo, std::size_t hi) {
+                           std::int64_t n, std::size_t lo, std::size_t hi, SectionLaws& laws) {
     stick_band = stick_band && omega_c > 0.0;  // without a band: the classical Coulomb law of the ramp model
     for (std::size_t k = 0; k < g.sections.size(); ++k) {
         const SectionSpan& s = g.sections[k];
         const std::size_t joint = s.first_segment;
-        if (k > 0 && joint >= lo && joint < hi && active_at(joint, n))
-            joint_node(g, c, speed, joint, omega_c, stick_band);
+        if (k > 0 && joint >= lo && joint < hi && active_at(joint, n)) {
+            const double M = g.seg_impedance[joint - 1] + g.seg_impedance[joint] + g.node_viscous[joint];
+            const CoulombConstants& law = laws.at(2 * k + 1, g.node_static[joint], g.node_dynamic[joint], M, omega_c);
+            joint_node(g, c, speed, joint, omega_c, stick_band, law);
+        }
         const std::size_t j0 = first_active(std::max(lo, s.first_segment + 1), n);
         const std::size_t j1 = std::min(hi, s.first_segment + s.cells);
         if (j0 >= j1) continue;
         const std::size_t m = (j1 - j0 + 1) / 2;  // active nodes j0, j0 + 2, ... < j1
         const NodeStreams at = streams_from(g, c, speed, j0);
-        const double M = 2.0 * s.impedance + g.node_viscous[s.first_segment + 1];
+        const std::size_t first = s.first_segment + 1;
+        const double M = 2.0 * s.impedance + g.node_viscous[first];
+        // The constants of the first interior node: those of the whole section when its friction is uniform.
+        const double cs = g.node_static[first], cd = g.node_dynamic[first];
+        const CoulombConstants& law = laws.at(2 * k, cs, cd, M, omega_c);
         if (stick_band) {
-            band_nodes(at.a, at.b, at.w, at.cs, at.cd, s.impedance, 1.0 / M, omega_c, m);
+            band_nodes(at.a, at.b, at.w, at.cs, at.cd, s.impedance, law.inv_m, omega_c, m);
         } else if (s.uniform_friction) {
-            const double cs = g.node_static[s.first_segment + 1], cd = g.node_dynamic[s.first_segment + 1];
-            const CoulombConstants law = coulomb_constants(cs, cd, M, omega_c);
             if (omega_c > 0.0)
                 band_ramp_nodes(at.a, at.b, at.w, cs, cd, s.impedance, law, m);
             else

@@ -106,6 +106,9 @@ private:
     State state_;      // everything but the torsional waves and speeds, which live in waves_ and speed_
     ParityArray waves_;   // the lattice wave per segment (wave.hpp), updated in place, by parity
     ParityArray speed_;   // ω per node, by parity
+    // The friction law's constants per section for the interior update, computed again whenever the capacities
+    // they come from change (wave.hpp): not part of the state, and a copy may start without them.
+    SectionLaws laws_;
     AxialGrid agrid_;     // axial.enabled = 1: the axial characteristic grid (same dt)
     ParityArray awaves_;     // axial lattice waves, by parity
     ParityArray aspeed_;     // axial v per node, by parity (state_.axial.speed is empty)

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "friction.hpp"
 #include "grid.hpp"
 #include "parity_array.hpp"
 
@@ -36,14 +37,33 @@ void lattice_to_waves(const std::vector<double>& c, std::int64_t n, unsigned shi
 void waves_to_lattice(const std::vector<double>& down, const std::vector<double>& up, std::int64_t n, unsigned shift,
                       std::vector<double>& c);
 
+// The constants of the friction law (friction.hpp) at a section's first interior node (all of them, when its
+// friction is uniform) and at its joint with the section above, kept from one call of update_interior_range to
+// the next: they take divisions, and a paired step (Simulator::step_pair) updates a section in many chunks. Each
+// entry keeps the bits of the values it was computed from and is computed again when any differs (a well's
+// capacities follow the tension), so it always equals computing it afresh.
+class SectionLaws {
+public:
+    const CoulombConstants& at(std::size_t entry, double c_s, double c_d, double M, double omega_c);
+
+private:
+    struct Entry {
+        bool valid = false;
+        double key[4] = {};  // c_s, c_d, M, ω_c
+        CoulombConstants law{};
+    };
+    std::vector<Entry> entries_;
+};
+
 // Updates the active interior nodes of step `n` (the step being made) among [j0, j1) (1 ≤ j0, j1 ≤ N) in place.
 // Nodes of one step are independent, so a step may be done in pieces, in any order of pieces.
-// `stick_band`: side_friction.model 1 (friction.hpp), else the ramp law.
+// `stick_band`: side_friction.model 1 (friction.hpp), else the ramp law. `laws`: the constants kept between
+// calls (any SectionLaws, also a new one: the results are the same).
 void update_interior_range(const Grid& g, ParityArray& c, ParityArray& speed, double omega_c, bool stick_band,
-                           std::int64_t n, std::size_t j0, std::size_t j1);
+                           std::int64_t n, std::size_t j0, std::size_t j1, SectionLaws& laws);
 inline void update_interior(const Grid& g, ParityArray& c, ParityArray& speed, double omega_c, bool stick_band,
-                            std::int64_t n) {
-    update_interior_range(g, c, speed, omega_c, stick_band, n, 1, g.segments);
+                            std::int64_t n, SectionLaws& laws) {
+    update_interior_range(g, c, speed, omega_c, stick_band, n, 1, g.segments, laws);
 }
 
 // The first node ≥ j that is active at step n.
