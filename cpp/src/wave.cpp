@@ -90,6 +90,38 @@ DS_DISPATCHED(coulomb_nodes,
               (double* a, double* b, double* w, double cs, double cd, double z, CoulombConstants k, std::size_t m),
               (a, b, w, cs, cd, z, k, m))
 
+// The same for ordered capacities, 0 ≤ C_d ≤ C_s, and 1/M > 0 (coulomb_nodes_ordered below): a sliding node then has
+// |R| > C_d (its threshold, C_s or min(C_d·(1 + margin), C_s), is at least C_d), so (|R| − C_d)·(1/M) ≥ +0 and
+// copysign((|R| − C_d)·(1/M), R) = (R − copysign(C_d, R))·(1/M) bit for bit, rounding to nearest being symmetric:
+// one vector operation fewer per node.
+DS_KERNEL void coulomb_ordered_nodes_kernel(double* __restrict a, double* __restrict b, double* __restrict w,
+                                            double cs, double cd, double z, CoulombConstants k, std::size_t m) {
+    const double two_z = 2.0 * z;
+    for (std::size_t i = 0; i < m; ++i) {
+        const double alpha = a[i], beta = b[i];
+        const double R = alpha - beta, r = std::abs(R);
+        const double threshold = (R * w[i] > 0.0) ? k.slide_on : cs;
+        const double omega = r > threshold ? (R - std::copysign(cd, R)) * k.inv_m : 0.0;
+        const double push = two_z * omega;
+        w[i] = omega;
+        a[i] = alpha - push;
+        b[i] = beta + push;
+    }
+}
+DS_DISPATCHED(coulomb_ordered_nodes,
+              (double* a, double* b, double* w, double cs, double cd, double z, CoulombConstants k, std::size_t m),
+              (a, b, w, cs, cd, z, k, m))
+
+// coulomb_nodes, by the shorter form where its conditions hold (capacities from friction coefficients always
+// meet them: μ_d ≤ μ_s is checked with the parameters).
+void coulomb_nodes_any(double* a, double* b, double* w, double cs, double cd, double z, const CoulombConstants& k,
+                       std::size_t m) {
+    if (cd >= 0.0 && cs >= cd && k.inv_m > 0.0)
+        coulomb_ordered_nodes(a, b, w, cs, cd, z, k, m);
+    else
+        coulomb_nodes(a, b, w, cs, cd, z, k, m);
+}
+
 // The stick band (side_friction.model 1) with per-node side friction.
 DS_KERNEL void band_nodes_kernel(double* __restrict a, double* __restrict b, double* __restrict w,
                                  const double* __restrict cs, const double* __restrict cd, double z, double inv_m,
@@ -179,7 +211,7 @@ void update_interior_range(const Grid& g, ParityArray& c, ParityArray& speed, do
             if (omega_c > 0.0)
                 band_ramp_nodes(at.a, at.b, at.w, cs, cd, s.impedance, law, m);
             else
-                coulomb_nodes(at.a, at.b, at.w, cs, cd, s.impedance, law, m);
+                coulomb_nodes_any(at.a, at.b, at.w, cs, cd, s.impedance, law, m);
         } else {
             uniform_nodes(at.a, at.b, at.w, at.cs, at.cd, s.impedance, M, omega_c, m);
         }
