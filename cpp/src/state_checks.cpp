@@ -104,6 +104,14 @@ void Simulator::check_state(const State& s) const {
 
 void Simulator::check_finite_ends() const {
     const State& s = state_;
+    // Every step: one test of all values, without branches (x − x is 0 for a finite x, NaN otherwise), and the
+    // names only for the message.
+    const double all[] = {speed_.front(), s.top_torque, s.top_angle, speed_.back(), s.bit_torque, s.bit_angle,
+                          s.top_side_friction, s.bit_side_friction, s.axial.hook_load, s.axial.bit_weight,
+                          s.axial.bit_position, s.axial.top_position, s.axial.side_friction};
+    double zero = 0.0;
+    for (double x : all) zero += x - x;
+    if (zero == 0.0) return;
     const std::pair<const char*, double> values[] = {
         {"topdrive.speed", speed_.front()}, {"topdrive.torque", s.top_torque}, {"topdrive.angle", s.top_angle},
         {"bit.speed", speed_.back()},       {"bit.torque", s.bit_torque},      {"bit.angle", s.bit_angle},
