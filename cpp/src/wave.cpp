@@ -70,7 +70,7 @@ DS_KERNEL void band_ramp_nodes_kernel(double* __restrict a, double* __restrict b
     }
 }
 DS_DISPATCHED(band_ramp_nodes,
-              (double* a, double* b, double* w, double cs, double cd, double z, CoulombConstants k, std::size_t m),
+              (double* a, double* b, double* w, double cs, double cd, double z, const CoulombConstants& k, std::size_t m),
               (a, b, w, cs, cd, z, k, m))
 
 // The same without a transition band (ω_c = 0, classical Coulomb): the band branch is left out.
@@ -87,7 +87,7 @@ DS_KERNEL void coulomb_nodes_kernel(double* __restrict a, double* __restrict b, 
     }
 }
 DS_DISPATCHED(coulomb_nodes,
-              (double* a, double* b, double* w, double cs, double cd, double z, CoulombConstants k, std::size_t m),
+              (double* a, double* b, double* w, double cs, double cd, double z, const CoulombConstants& k, std::size_t m),
               (a, b, w, cs, cd, z, k, m))
 
 // The same for ordered capacities, 0 ≤ C_d ≤ C_s, and 1/M > 0 (coulomb_nodes_ordered below): a sliding node then has
@@ -109,7 +109,7 @@ DS_KERNEL void coulomb_ordered_nodes_kernel(double* __restrict a, double* __rest
     }
 }
 DS_DISPATCHED(coulomb_ordered_nodes,
-              (double* a, double* b, double* w, double cs, double cd, double z, CoulombConstants k, std::size_t m),
+              (double* a, double* b, double* w, double cs, double cd, double z, const CoulombConstants& k, std::size_t m),
               (a, b, w, cs, cd, z, k, m))
 
 // coulomb_nodes, by the shorter form where its conditions hold (capacities from friction coefficients always
@@ -171,16 +171,12 @@ NodeStreams streams_from(const Grid& g, ParityArray& c, ParityArray& speed, std:
 
 }  // namespace
 
-const CoulombConstants& SectionLaws::at(std::size_t entry, double c_s, double c_d, double M, double omega_c) {
+const CoulombConstants& SectionLaws::computed(std::size_t entry, const double (&key)[4]) {
     if (entry >= entries_.size()) entries_.resize(entry + 1);
     Entry& e = entries_[entry];
-    const double key[4] = {c_s, c_d, M, omega_c};
-    // The bits, not the values: -0.0 and 0.0 may give different constants, and a NaN is never equal to itself.
-    if (!e.valid || std::memcmp(e.key, key, sizeof key) != 0) {
-        std::memcpy(e.key, key, sizeof key);
-        e.law = coulomb_constants(c_s, c_d, M, omega_c);
-        e.valid = true;
-    }
+    std::memcpy(e.key, key, sizeof key);
+    e.law = coulomb_constants(key[0], key[1], key[2], key[3]);
+    e.valid = true;
     return e.law;
 }
 

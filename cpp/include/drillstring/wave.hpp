@@ -15,6 +15,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "friction.hpp"
@@ -44,7 +45,13 @@ void waves_to_lattice(const std::vector<double>& down, const std::vector<double>
 // capacities follow the tension), so it always equals computing it afresh.
 class SectionLaws {
 public:
-    const CoulombConstants& at(std::size_t entry, double c_s, double c_d, double M, double omega_c);
+    const CoulombConstants& at(std::size_t entry, double c_s, double c_d, double M, double omega_c) {
+        const double key[4] = {c_s, c_d, M, omega_c};
+        // The bits, not the values: -0.0 and 0.0 may give different constants, and a NaN is never equal to itself.
+        if (entry < entries_.size() && entries_[entry].valid && std::memcmp(entries_[entry].key, key, sizeof key) == 0)
+            return entries_[entry].law;
+        return computed(entry, key);
+    }
 
 private:
     struct Entry {
@@ -53,6 +60,7 @@ private:
         CoulombConstants law{};
     };
     std::vector<Entry> entries_;
+    const CoulombConstants& computed(std::size_t entry, const double (&key)[4]);  // and kept
 };
 
 // Updates the active interior nodes of step `n` (the step being made) among [j0, j1) (1 ≤ j0, j1 ≤ N) in place.
