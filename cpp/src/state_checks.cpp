@@ -102,16 +102,27 @@ void Simulator::check_state(const State& s) const {
                          std::to_string(updates) + " bit updates of the " + std::to_string(s.step) + " steps taken");
 }
 
+namespace {
+
+// x − x is +0 for a finite x and NaN otherwise: one sum of them tests all, in registers and without branches.
+template <class... T>
+bool all_finite(T... x) {
+    return ((x - x) + ... + 0.0) == 0.0;
+}
+
+}  // namespace
+
 void Simulator::check_finite_ends() const {
     const State& s = state_;
-    // Every step: one test of all values, without branches (x − x is 0 for a finite x, NaN otherwise), and the
-    // names only for the message.
-    const double all[] = {speed_.front(), s.top_torque, s.top_angle, speed_.back(), s.bit_torque, s.bit_angle,
-                          s.top_side_friction, s.bit_side_friction, s.axial.hook_load, s.axial.bit_weight,
-                          s.axial.bit_position, s.axial.top_position, s.axial.side_friction};
-    double zero = 0.0;
-    for (double x : all) zero += x - x;
-    if (zero == 0.0) return;
+    if (all_finite(speed_.front(), s.top_torque, s.top_angle, speed_.back(), s.bit_torque, s.bit_angle,
+                   s.top_side_friction, s.bit_side_friction, s.axial.hook_load, s.axial.bit_weight,
+                   s.axial.bit_position, s.axial.top_position, s.axial.side_friction))
+        return;
+    report_divergence();
+}
+
+void Simulator::report_divergence() const {
+    const State& s = state_;
     const std::pair<const char*, double> values[] = {
         {"topdrive.speed", speed_.front()}, {"topdrive.torque", s.top_torque}, {"topdrive.angle", s.top_angle},
         {"bit.speed", speed_.back()},       {"bit.torque", s.bit_torque},      {"bit.angle", s.bit_angle},

@@ -175,6 +175,7 @@ private:
     SumWeights sum_weights_, axial_sum_weights_;
     void check_state(const State& s) const;  // set_state's checks (state_checks.cpp)
     void check_finite_ends() const;          // DivergenceError if a step left an end or axial total non-finite
+    void report_divergence() const;          // that error, naming the first such value (there is one)
 };
 
 }  // namespace drillstring
