@@ -104,10 +104,10 @@ void Simulator::check_state(const State& s) const {
 
 namespace {
 
-// x − x is +0 for a finite x and NaN otherwise: one sum of them tests all, in registers and without branches.
+// The tests combined by bits, not by branches (&&) or a sum (a chain of additions' latencies), in registers.
 template <class... T>
 bool all_finite(T... x) {
-    return ((x - x) + ... + 0.0) == 0.0;
+    return (static_cast<unsigned>(std::isfinite(x)) & ...) != 0u;
 }
 
 }  // namespace
