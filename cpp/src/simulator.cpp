@@ -390,7 +390,10 @@ void Simulator::step_pair() {
     // Step n+1 runs one chunk behind step n along the string: node j at step n+1 reads the slots c[j−1], c[j]
     // that nodes j−1 and j+1 wrote at step n, and step n's node j+1 must have read c[j] before step n+1's node j
     // overwrites it.
-    constexpr std::size_t kChunk = 256;  // nodes; two chunks of the two arrays stay in L1
+    // Nodes per chunk: two chunks of the two arrays (2 × 64 KiB) stay in L2, and each call of the interior
+    // update has thousands of nodes to amortise its fixed cost over (its section loop, the dispatch, the vector
+    // loop's epilogue). With 256 nodes that cost took a fifth of a step at 10,000 cells on Zen 2.
+    constexpr std::size_t kChunk = 4096;
     const std::size_t segs = grid_.segments;
     const double wc = params_.side_friction_transition_speed;
     const bool band = stick_band();

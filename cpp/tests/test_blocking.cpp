@@ -17,7 +17,7 @@ TEST(paired_steps_equal_single_steps_bit_for_bit) {
                     p.well_inclination = 0.6;
                     p.side_friction_transition_speed = omega_c;
                     p.damping_viscous = 0.01;
-                    p.solver_cell_length = 0.9;  // ~2,400 nodes: pairs are used, over several chunks
+                    p.solver_cell_length = 0.25;  // ~8,700 nodes: pairs are used, over several chunks
                     p.sections = {{"pipe", 1700.0, 0.127, 0.10861, 7850.0, 79.3e9},
                                   {"hwdp", 300.0, 0.127, 0.0762, 7850.0, 79.3e9},
                                   {"collars", 180.0, 0.1715, 0.0714, 7850.0, 79.3e9}};

@@ -160,7 +160,7 @@ private:
     std::int64_t bit_update_index(std::int64_t n) const;  // the count of bit updates up to step n
     void record_history();  // the regenerative bit's sample after a bit update
     // Two steps in one sweep over the string (torsional only, inputs held): bit-identical to two step()
-    // calls, with half the memory traffic once the arrays leave the L1 cache.
+    // calls, with half the memory traffic once the arrays outgrow the L2 cache (two chunks stay in it).
     void step_pair();
     // A well (Parameters::well): side friction from the soft-string normal force at the tension
     // (well_friction.hpp). The capacities in grid_, agrid_ and coupling_ are a function of the state: with axial
