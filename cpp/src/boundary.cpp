@@ -108,10 +108,18 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
                                                      std::abs(contact->cross->speed), slope)
                            : side_sliding_torque(u, c_s_side, c_d_side, omega_c, slope);
     };
+    // The bit law's torque at the last speed it was asked for: the solves end on the speed they return, and the
+    // bit's share of the reaction below is its torque there (an exp not taken twice; the law is a pure function).
+    double last_u = -1.0, last_bit = 0.0;
+    auto bit_torque = [&](double u, double& slope) {
+        last_bit = law.sliding_torque(u, in, slope);
+        last_u = u;
+        return last_bit;
+    };
     auto f = [&](double u, double& slope) {
         double side_slope = 0.0;
         const double side = side_torque(u, side_slope);
-        const double bit = law.sliding_torque(u, in, slope);
+        const double bit = bit_torque(u, slope);
         slope += side_slope;
         return side + bit;
     };
@@ -134,7 +142,7 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
             double side_slope = 0.0;
             const double side = smooth_side ? coupled_smooth_reaction(u, c_s_smooth, c_s_smooth, 0.0, k, w, side_slope)
                                             : side_const(u, c_s_side);
-            const double bit = law.sliding_torque(u, in, slope);
+            const double bit = bit_torque(u, slope);
             slope += side_slope;
             return side + bit;
         };
@@ -142,7 +150,7 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
             double side_slope = 0.0;
             const double side = smooth_side ? coupled_smooth_reaction(u, c_d_smooth, c_d_smooth, 0.0, k, w, side_slope)
                                             : side_const(u, c_d_side);
-            const double bit = law.sliding_torque(u, in, slope);
+            const double bit = bit_torque(u, slope);
             slope += side_slope;
             return side + bit;
         };
@@ -159,8 +167,9 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
         const double cap = c_s_side + c_s_bit;  // share the reaction by static capacity
         q_bit = cap > 0.0 ? s.reaction * c_s_bit / cap : 0.0;
     } else {
+        const double u = std::abs(s.omega);
         double slope = 0.0;
-        q_bit = sign_of(s.omega) * law.sliding_torque(std::abs(s.omega), in, slope);
+        q_bit = sign_of(s.omega) * (u == last_u ? last_bit : law.sliding_torque(u, in, slope));
     }
     EndNodeResult r{};
     r.omega = s.omega;
