@@ -46,14 +46,25 @@ void waves_to_lattice(const std::vector<double>& down, const std::vector<double>
 class SectionLaws {
 public:
     const CoulombConstants& at(std::size_t entry, double c_s, double c_d, double M, double omega_c) {
-        const double key[4] = {c_s, c_d, M, omega_c};
         // The bits, not the values: -0.0 and 0.0 may give different constants, and a NaN is never equal to itself.
-        if (entry < entries_.size() && entries_[entry].valid && std::memcmp(entries_[entry].key, key, sizeof key) == 0)
-            return entries_[entry].law;
+        // Value by value from registers (a key array on the stack compared as one block stalls on store forwarding).
+        if (entry < entries_.size()) {
+            const Entry& e = entries_[entry];
+            if (e.valid && (same_bits(e.key[0], c_s) & same_bits(e.key[1], c_d) & same_bits(e.key[2], M) &
+                            same_bits(e.key[3], omega_c)))
+                return e.law;
+        }
+        const double key[4] = {c_s, c_d, M, omega_c};
         return computed(entry, key);
     }
 
 private:
+    static bool same_bits(double x, double y) {
+        std::uint64_t a, b;
+        std::memcpy(&a, &x, sizeof a);
+        std::memcpy(&b, &y, sizeof b);
+        return a == b;
+    }
     struct Entry {
         bool valid = false;
         double key[4] = {};  // c_s, c_d, M, ω_c
