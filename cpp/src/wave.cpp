@@ -90,7 +90,7 @@ DS_DISPATCHED(coulomb_nodes,
               (double* a, double* b, double* w, double cs, double cd, double z, const CoulombConstants& k, std::size_t m),
               (a, b, w, cs, cd, z, k, m))
 
-// The same for ordered capacities, 0 ≤ C_d ≤ C_s, and 1/M > 0 (coulomb_nodes_ordered below): a sliding node then has
+// The same for ordered capacities, 0 ≤ C_d ≤ C_s, and 1/M > 0 (coulomb_nodes_any checks): a sliding node then has
 // |R| > C_d (its threshold, C_s or min(C_d·(1 + margin), C_s), is at least C_d), so (|R| − C_d)·(1/M) ≥ +0 and
 // copysign((|R| − C_d)·(1/M), R) = (R − copysign(C_d, R))·(1/M) bit for bit, rounding to nearest being symmetric:
 // one vector operation fewer per node.
@@ -200,10 +200,11 @@ void update_interior_range(const Grid& g, ParityArray& c, ParityArray& speed, do
         const double M = 2.0 * s.impedance + g.node_viscous[first];
         // The constants of the first interior node: those of the whole section when its friction is uniform.
         const double cs = g.node_static[first], cd = g.node_dynamic[first];
-        const CoulombConstants& law = laws.at(2 * k, cs, cd, M, omega_c);
         if (stick_band) {
-            band_nodes(at.a, at.b, at.w, at.cs, at.cd, s.impedance, law.inv_m, omega_c, m);
+            const double inv_m = laws.at(2 * k, cs, cd, M, omega_c).inv_m;
+            band_nodes(at.a, at.b, at.w, at.cs, at.cd, s.impedance, inv_m, omega_c, m);
         } else if (s.uniform_friction) {
+            const CoulombConstants& law = laws.at(2 * k, cs, cd, M, omega_c);
             if (omega_c > 0.0)
                 band_ramp_nodes(at.a, at.b, at.w, cs, cd, s.impedance, law, m);
             else
