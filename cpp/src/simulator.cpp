@@ -396,7 +396,7 @@ void Simulator::step() {
                               &cross_speed_on_torsion_, &cross_share_on_torsion_, &torsion_scratch_},
                              waves_, speed_, nullptr, n, 0);
     else
-        update_interior(grid_, waves_, speed_, params_.side_friction_transition_speed, stick_band(), n);
+        update_interior(grid_, waves_, speed_, params_.side_friction_transition_speed, stick_band(), n, laws_);
     s.step = n;
     if (bit && axial() && params_.bit_model == static_cast<int>(BitModel::Regenerative)) record_history();
     check_finite_ends();
@@ -407,7 +407,10 @@ void Simulator::step_pair() {
     // Step n+1 runs one chunk behind step n along the string: node j at step n+1 reads the slots c[j−1], c[j]
     // that nodes j−1 and j+1 wrote at step n, and step n's node j+1 must have read c[j] before step n+1's node j
     // overwrites it.
-    constexpr std::size_t kChunk = 256;  // nodes; two chunks of the two arrays stay in L1
+    // Nodes per chunk: two chunks of the two arrays (2 × 64 KiB) stay in L2, and each call of the interior
+    // update has thousands of nodes to amortise its fixed cost over (its section loop, the dispatch, the vector
+    // loop's epilogue). With 256 nodes that cost took a fifth of a step at 10,000 cells on Zen 2.
+    constexpr std::size_t kChunk = 4096;
     const std::size_t segs = grid_.segments;
     const double wc = params_.side_friction_transition_speed;
     const bool band = stick_band();
@@ -419,7 +422,7 @@ void Simulator::step_pair() {
     std::size_t done0 = 1;  // interior of step n0 done for nodes [1, done0)
     auto advance0 = [&](std::size_t upto) {
         upto = std::min(upto, segs);
-        if (done0 < upto) update_interior_range(grid_, c, speed, wc, band, n0, done0, upto);
+        if (done0 < upto) update_interior_range(grid_, c, speed, wc, band, n0, done0, upto, laws_);
         done0 = std::max(done0, upto);
     };
     advance0(1 + kChunk);
@@ -429,7 +432,7 @@ void Simulator::step_pair() {
     else state_.top_pending_motor_torque = state_.inputs.motor_torque;
     for (std::size_t s = 1; s < segs; s += kChunk) {
         advance0(s + 2 * kChunk);
-        update_interior_range(grid_, c, speed, wc, band, n1, s, std::min(s + kChunk, segs));
+        update_interior_range(grid_, c, speed, wc, band, n1, s, std::min(s + kChunk, segs), laws_);
     }
     advance0(segs);
     // Its bit reads c[N−1], written by node N−1 of step n0.

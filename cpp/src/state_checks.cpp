@@ -102,7 +102,26 @@ void Simulator::check_state(const State& s) const {
                          std::to_string(updates) + " bit updates of the " + std::to_string(s.step) + " steps taken");
 }
 
+namespace {
+
+// The tests combined by bits, not by branches (&&) or a sum (a chain of additions' latencies), in registers.
+template <class... T>
+bool all_finite(T... x) {
+    return (static_cast<unsigned>(std::isfinite(x)) & ...) != 0u;
+}
+
+}  // namespace
+
 void Simulator::check_finite_ends() const {
+    const State& s = state_;
+    if (all_finite(speed_.front(), s.top_torque, s.top_angle, speed_.back(), s.bit_torque, s.bit_angle,
+                   s.top_side_friction, s.bit_side_friction, s.axial.hook_load, s.axial.bit_weight,
+                   s.axial.bit_position, s.axial.top_position, s.axial.side_friction))
+        return;
+    report_divergence();
+}
+
+void Simulator::report_divergence() const {
     const State& s = state_;
     const std::pair<const char*, double> values[] = {
         {"topdrive.speed", speed_.front()}, {"topdrive.torque", s.top_torque}, {"topdrive.angle", s.top_angle},

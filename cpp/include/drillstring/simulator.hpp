@@ -106,6 +106,9 @@ private:
     State state_;      // everything but the torsional waves and speeds, which live in waves_ and speed_
     ParityArray waves_;   // the lattice wave per segment (wave.hpp), updated in place, by parity
     ParityArray speed_;   // ω per node, by parity
+    // The friction law's constants per section for the interior update, computed again whenever the capacities
+    // they come from change (wave.hpp): not part of the state, and a copy may start without them.
+    SectionLaws laws_;
     AxialGrid agrid_;     // axial.enabled = 1: the axial characteristic grid (same dt)
     ParityArray awaves_;     // axial lattice waves, by parity
     ParityArray aspeed_;     // axial v per node, by parity (state_.axial.speed is empty)
@@ -158,7 +161,7 @@ private:
     std::int64_t bit_update_index(std::int64_t n) const;  // the count of bit updates up to step n
     void record_history();  // the regenerative bit's sample after a bit update
     // Two steps in one sweep over the string (torsional only, inputs held): bit-identical to two step()
-    // calls, with half the memory traffic once the arrays leave the L1 cache.
+    // calls, with half the memory traffic once the arrays outgrow the L2 cache (two chunks stay in it).
     void step_pair();
     // A well (Parameters::well): side friction from the soft-string normal force at the tension
     // (well_friction.hpp). The capacities in grid_, agrid_ and coupling_ are a function of the state: with axial
@@ -173,6 +176,7 @@ private:
     SumWeights sum_weights_, axial_sum_weights_;
     void check_state(const State& s) const;  // set_state's checks (state_checks.cpp)
     void check_finite_ends() const;          // DivergenceError if a step left an end or axial total non-finite
+    void report_divergence() const;          // that error, naming the first such value (there is one)
 };
 
 }  // namespace drillstring
