@@ -31,6 +31,16 @@ namespace {
 // (its slot j) and its previous speed w[i], and writes back β_out, α_out and its speed. On the parity storage
 // a, b and w are contiguous (wave.hpp), so the loops vectorise without shuffles.
 
+// What every kernel writes for node i once it has its speed ω: ω, and the waves it sends, α_in − 2ζω into the
+// segment above (a[i]) and β_in + 2ζω into the one below (b[i]).
+DS_KERNEL void send(double* __restrict a, double* __restrict b, double* __restrict w, std::size_t i, double alpha,
+                    double beta, double omega, double two_z) {
+    const double push = two_z * omega;
+    w[i] = omega;
+    a[i] = alpha - push;
+    b[i] = beta + push;
+}
+
 // Impedance z on both sides and per-node side friction cs, cd.
 DS_KERNEL void uniform_nodes_kernel(double* __restrict a, double* __restrict b, double* __restrict w,
                                     const double* __restrict cs, const double* __restrict cd, double z, double M,
@@ -39,10 +49,7 @@ DS_KERNEL void uniform_nodes_kernel(double* __restrict a, double* __restrict b, 
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
         const CoulombConstants k = coulomb_constants(cs[i], cd[i], M, omega_c);
-        const double omega = coulomb_node_speed(alpha - beta, cs[i], cd[i], k, w[i]);
-        w[i] = omega;
-        a[i] = alpha - two_z * omega;
-        b[i] = beta + two_z * omega;
+        send(a, b, w, i, alpha, beta, coulomb_node_speed(alpha - beta, cs[i], cd[i], k, w[i]), two_z);
     }
 }
 DS_DISPATCHED(uniform_nodes,
@@ -62,11 +69,7 @@ DS_KERNEL void band_ramp_nodes_kernel(double* __restrict a, double* __restrict b
         const double R = alpha - beta, r = std::abs(R);
         const bool in_band = r <= k.band_edge;  // the operands chosen first: one subtraction and product, not two
         const double u = (r - (in_band ? cs : cd)) * (in_band ? k.inv_band : k.inv_m);
-        const double omega = r > cs ? std::copysign(u, R) : 0.0;
-        const double push = two_z * omega;
-        w[i] = omega;
-        a[i] = alpha - push;
-        b[i] = beta + push;
+        send(a, b, w, i, alpha, beta, r > cs ? std::copysign(u, R) : 0.0, two_z);
     }
 }
 DS_DISPATCHED(band_ramp_nodes,
@@ -79,11 +82,7 @@ DS_KERNEL void coulomb_nodes_kernel(double* __restrict a, double* __restrict b, 
     const double two_z = 2.0 * z;
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
-        const double omega = coulomb_node_speed_no_band(alpha - beta, cs, cd, k, w[i]);
-        const double push = two_z * omega;
-        w[i] = omega;
-        a[i] = alpha - push;
-        b[i] = beta + push;
+        send(a, b, w, i, alpha, beta, coulomb_node_speed_no_band(alpha - beta, cs, cd, k, w[i]), two_z);
     }
 }
 DS_DISPATCHED(coulomb_nodes,
@@ -101,11 +100,7 @@ DS_KERNEL void coulomb_ordered_nodes_kernel(double* __restrict a, double* __rest
         const double alpha = a[i], beta = b[i];
         const double R = alpha - beta, r = std::abs(R);
         const double threshold = (R * w[i] > 0.0) ? k.slide_on : cs;
-        const double omega = r > threshold ? (R - std::copysign(cd, R)) * k.inv_m : 0.0;
-        const double push = two_z * omega;
-        w[i] = omega;
-        a[i] = alpha - push;
-        b[i] = beta + push;
+        send(a, b, w, i, alpha, beta, r > threshold ? (R - std::copysign(cd, R)) * k.inv_m : 0.0, two_z);
     }
 }
 DS_DISPATCHED(coulomb_ordered_nodes,
@@ -129,10 +124,7 @@ DS_KERNEL void band_nodes_kernel(double* __restrict a, double* __restrict b, dou
     const double two_z = 2.0 * z;
     for (std::size_t i = 0; i < m; ++i) {
         const double alpha = a[i], beta = b[i];
-        const double omega = band_node_speed(alpha - beta, cs[i], cd[i], inv_m, omega_c, w[i]);
-        w[i] = omega;
-        a[i] = alpha - two_z * omega;
-        b[i] = beta + two_z * omega;
+        send(a, b, w, i, alpha, beta, band_node_speed(alpha - beta, cs[i], cd[i], inv_m, omega_c, w[i]), two_z);
     }
 }
 DS_DISPATCHED(band_nodes,
