@@ -134,7 +134,7 @@ static inline __attribute__((always_inline)) void moving_nodes_body(std::size_t 
         lo = pick(above, lo, y);
         const double den = 2.0 * G1 * G1 * s2 + curve * ky * G;
         const double halley = y - 2.0 * G * G1 * s2 / den;
-        const bool inside = den > 0.0 && halley >= lo && halley <= hi;
+        const bool inside = std::min(G1, den) > 0.0 && halley >= lo && halley <= hi;  // g' > 0 too
         const double next = pick(inside, halley, 0.5 * (lo + hi));
         const double step = pick(inside, std::abs(next - y), inf);
         // The error bound over [y_min, y_top], the step and once more its length beyond (the root lies within
