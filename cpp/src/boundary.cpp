@@ -108,12 +108,16 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
                                                      std::abs(contact->cross->speed), slope)
                            : side_sliding_torque(u, c_s_side, c_d_side, omega_c, slope);
     };
-    // The bit law's torque at the last speed it was asked for: the solves end on the speed they return, and the
-    // bit's share of the reaction below is its torque there (an exp not taken twice; the law is a pure function).
-    double last_u = -1.0, last_bit = 0.0;
+    // The bit law's torque at the last speed it was asked for: a solve often ends on the speed it last evaluated
+    // (solve_sliding_speed), and the reaction and the bit's share of it below are taken there (an exp not taken
+    // again; the law is a pure function).
+    double last_u = -1.0, last_bit = 0.0, last_slope = 0.0;
     auto bit_torque = [&](double u, double& slope) {
-        last_bit = law.sliding_torque(u, in, slope);
-        last_u = u;
+        if (u != last_u) {
+            last_bit = law.sliding_torque(u, in, last_slope);
+            last_u = u;
+        }
+        slope = last_slope;
         return last_bit;
     };
     auto f = [&](double u, double& slope) {

@@ -33,6 +33,33 @@ TEST(closed_form_node_law_matches_general_solver) {
             }
 }
 
+TEST(sliding_solve_stops_at_the_round_off_of_its_residual) {
+    // A velocity-weakening bit law (f = C_c + (C_s − C_c)·e^(−γu)) sliding slowly against a stiff string: the
+    // root u lies far below r/M, so u's ulp is far below what one ulp of r moves it by and the residual cannot
+    // resolve it to u's own round-off. The solve must stop there (a few evaluations), not step back and forth
+    // between neighbouring doubles up to its iteration limit, and end on a residual at round-off.
+    const double M = 57602.32840987965, c_s = 9000.0, c_c = 6000.0, gamma = 0.9;
+    int evaluations = 0, most = 0;
+    auto f = [&](double u, double& slope) {
+        ++evaluations;
+        const double e = std::exp(-gamma * u);
+        slope = -(c_s - c_c) * gamma * e;
+        return c_c + (c_s - c_c) * e;
+    };
+    double u = -1.0;
+    for (int i = 1; i <= 2000; ++i) {
+        const double r = c_s + 0.05 * i;  // roots from about 1e-6 to 2e-3 rad/s
+        evaluations = 0;
+        u = solve_sliding_speed(M, r, c_c, f, u);  // warm-started from the last root, as a node is
+        most = std::max(most, evaluations);
+        double slope = 0.0;
+        const double g = M * u + f(u, slope) - r;
+        CHECK(u > 0.0);
+        CHECK(std::abs(g) <= 1e-15 * r);
+    }
+    CHECK(most <= 6);
+}
+
 TEST(stuck_node_has_exactly_zero_speed) {
     // M = 10, C_s = 5, C_d = 3.
     auto speed = [](double R, double prev, double wc) {

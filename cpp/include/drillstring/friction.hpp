@@ -15,6 +15,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace drillstring {
 
@@ -27,14 +28,20 @@ inline double sign_of(double x) { return x >= 0.0 ? 1.0 : -1.0; }
 
 // Root u > 0 of M·u + f(u) = r, bracketed in [0, hi] with g(0+) < 0 ≤ g(hi). Safeguarded Newton;
 // with several roots (a strongly velocity-weakening f) the one reached from `guess` is taken.
+// Done when the step is at round-off of u, or when the residual is at the round-off of its own terms: g is then
+// noise, and at a speed far below r/M (the terms M·u and f(u) near r, u's ulp far below r's ulp over g') Newton
+// would step back and forth between neighbouring doubles whose residuals are ±1 ulp of r. The speed returned is
+// then the last one f was evaluated at.
 template <class F>
 double solve_sliding_speed(double M, double r, double f_min, F&& f_and_slope, double guess = -1.0) {
+    constexpr double kResidualUlps = 4.0 * std::numeric_limits<double>::epsilon();
     double lo = 0.0, hi = std::max(0.0, (r - f_min) / M);
     double u = (guess > 0.0 && guess < hi) ? guess : hi;  // warm start from the previous speed
     for (int it = 0; it < 100; ++it) {
         double slope = 0.0;
-        const double g = M * u + f_and_slope(u, slope) - r;
-        if (g == 0.0) return u;
+        const double mu = M * u, f = f_and_slope(u, slope);
+        const double g = mu + f - r;
+        if (std::abs(g) <= kResidualUlps * (mu + std::abs(f) + r)) return u;
         if (g > 0.0) hi = u; else lo = u;
         const double dg = M + slope;
         double next = (dg > 0.0) ? u - g / dg : 0.5 * (lo + hi);
