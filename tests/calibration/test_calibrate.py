@@ -98,13 +98,16 @@ def test_any_real_parameter_can_be_fitted_by_name():
     assert res.values[DAMPING] == pytest.approx(0.1, rel=0.2)
 
 
-def test_trace_objective_on_a_start_up_and_its_first_plateau():
-    # point by point is well posed here: no stick-slip, so no phase to lose (the first 12 s alone would
-    # not do: the string is still stuck there and only the static friction acts)
+def test_trace_objective_on_the_first_plateau_after_a_start_up():
+    # Point by point is well posed on the plateau: steady rotation, no phase to lose. Not over the start-up
+    # itself: while the top turns slower than ω_c the nodes near it creep, each sticking and slipping on the
+    # ramp's velocity-weakening branch, and that creep is chaotic (a change of μ_d by 4e-5 of itself moves
+    # the surface torque by 1 kN·m within 2 s). Over 0–40 s the misfit is rough, 200–1,350 without a trend
+    # for μ_d from 0.220 to 0.235, and the fit ends in whichever dip it reaches. The run still starts at 0.
     case, rig = record("plateaus")
-    res = ds.calibrate(case, rig, fit=MU_D, window=(0.0, 40.0), objective="trace", initial={MU_D: 0.26},
+    res = ds.calibrate(case, rig, fit=MU_D, window=(20.0, 70.0), objective="trace", initial={MU_D: 0.26},
                        serial=True, profile_points=0, max_evaluations=30)
-    assert res.values[MU_D] == pytest.approx(TRUE[MU_D], rel=0.03)
+    assert res.values[MU_D] == pytest.approx(TRUE[MU_D], rel=0.01)
     assert all(" | trace | " in k for k in res.residuals)
 
 

@@ -81,11 +81,13 @@ def test_steady_drilling_with_little_axial_drag_holds_the_surface_wob_within_2_p
 
 def test_undamped_30_rpm_case_keeps_the_wob_bounded_and_its_mean_near_the_set_point():
     setpoint = 50e3
-    # A prescribed feed of 30 m/h: the bit drills slower than it is fed and the weight piles up.
+    # A prescribed feed of 30 m/h: the bit drills slower than it is fed and the weight piles up, minute by
+    # minute. (The regime is chaotic: the last minute's mean is 190–220 kN in builds that differ by round-off.)
     fed = ds.simulate(UNDAMPED, t_end=240.0, output_interval=0.1,
                       inputs={"hoist.velocity": 30.0 / 3600.0, "topdrive.speed_command": math.pi})
-    late = fed["time"] > 180.0
-    assert fed["bit.weight"][late].mean() > 4.0 * setpoint
+    minutes = [fed["bit.weight"][(fed["time"] > t0) & (fed["time"] <= t0 + 60.0)].mean() for t0 in (60.0, 120.0, 180.0)]
+    assert minutes[0] < minutes[1] < minutes[2]
+    assert minutes[2] > 3.0 * setpoint
     # The autodriller: stick-slip and bit bouncing remain, the mean WOB is held.
     res = drill(UNDAMPED, AutoDriller.for_string(UNDAMPED), 600.0, weight_on_bit=setpoint)
     r = window(res, 200.0)
