@@ -171,9 +171,8 @@ EndNodeResult solve_bit(const Parameters& p, const Grid& g, const BitLaw& law, c
         const double cap = c_s_side + c_s_bit;  // share the reaction by static capacity
         q_bit = cap > 0.0 ? s.reaction * c_s_bit / cap : 0.0;
     } else {
-        const double u = std::abs(s.omega);
         double slope = 0.0;
-        q_bit = sign_of(s.omega) * (u == last_u ? last_bit : law.sliding_torque(u, in, slope));
+        q_bit = sign_of(s.omega) * bit_torque(std::abs(s.omega), slope);
     }
     EndNodeResult r{};
     r.omega = s.omega;
